@@ -318,17 +318,21 @@ def run(params, out_dir, make_state, log=print):
     """Run (or resume) the simulation of ``params`` into ``out_dir``; returns the final State.
 
     ``make_state(params)`` builds the initial conditions. A run killed at any point resumes from
-    its latest snapshot or checkpoint; ``final.h5`` is written last, so its presence means done.
+    its latest snapshot or checkpoint, if it has the same parameters and input files (their
+    SHA-256, io.input_digests); ``final.h5`` is written last, so its presence means done.
     """
     out = Path(out_dir)
+    params = {**params, **io.input_digests(params)}
     (out / "snapshots").mkdir(parents=True, exist_ok=True)
     diag_path = out / "diagnostics.csv"
     ckpt = _latest_checkpoint(out)
     if ckpt is not None:
         state, stored = io.read_snapshot(ckpt)
-        if io.comparable(stored) != io.comparable(params):
-            raise RuntimeError(f"{out} holds a run with other parameters (from {ckpt}); "
-                               "remove it or choose another --out")
+        a, b = io.comparable(stored), io.comparable(params)
+        if a != b:
+            differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+            raise RuntimeError(f"{out} holds a run with other parameters ({', '.join(differ)} "
+                               f"differ, from {ckpt}); remove it or choose another --out")
         rows = io.read_rows(diag_path, until=state.time)
         log(f"resuming from {ckpt} at t = {state.time:.6g}")
     else:
@@ -346,7 +350,7 @@ def run(params, out_dir, make_state, log=print):
     if state.time == params["t_start"] and state.time in outputs:
         sim.write(out / "snapshots" / "snap_0000.h5")
     last_ckpt = wallclock.time()
-    wall0 = wallclock.time()
+    wall0 = wallclock.time() - rows[-1]["wall_seconds"]  # a resumed run counts on
     for t1 in sync_times(params):
         if t1 <= state.time * (1 + 1e-12):
             continue

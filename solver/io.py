@@ -6,6 +6,7 @@ A snapshot holds the whole particle state at a synchronisation point, so any sna
 checkpoint: ``read_snapshot`` gives back a State that continues the run bit for bit.
 """
 import contextlib
+import hashlib
 import json
 import os
 import subprocess
@@ -171,6 +172,21 @@ def write_table(path, rows):
 def read_snapshot_time(path):
     with h5py.File(path, "r") as f:
         return float(f["Header"].attrs["Time"])
+
+
+def input_digests(params):
+    """``{key}_sha256`` of every input file a run reads (parameters named ``*_file``): stored
+    with the run's parameters, they name the bytes a snapshot came from and make a resume from
+    rewritten initial conditions a parameter mismatch."""
+    digests = {}
+    for key, value in params.items():
+        if key.endswith("_file") and isinstance(value, str) and Path(value).is_file():
+            sha = hashlib.sha256()
+            with open(value, "rb") as f:
+                for block in iter(lambda: f.read(1 << 22), b""):
+                    sha.update(block)
+            digests[f"{key}_sha256"] = sha.hexdigest()
+    return digests
 
 
 RUN_INDEPENDENT = ("threads", "checkpoint_seconds", "code_version", "git_commit")

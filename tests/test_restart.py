@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from solver import integrate, io
+from solver.io import read_params
 from solver.setups import resolve
 from tests.conftest import read
 
@@ -41,6 +42,8 @@ def test_restart_is_bit_identical(tmp_path, monkeypatch):
     db = (tmp_path / "resumed" / "diagnostics.csv").read_text()
     strip = [",".join(line.split(",")[:-1]) for line in da.splitlines()]  # drop wall_seconds
     assert strip == [",".join(line.split(",")[:-1]) for line in db.splitlines()]
+    wall = [float(line.split(",")[-1]) for line in db.splitlines()[1:]]
+    assert wall == sorted(wall)  # a resumed run's wall time counts on from the killed one's
 
 
 def test_resume_refuses_other_parameters(tmp_path):
@@ -50,3 +53,24 @@ def test_resume_refuses_other_parameters(tmp_path):
     q, _ = resolve({**PARAMS, "t_end": 0.005, "output_times": [0.0025], "courant": 0.2})
     with pytest.raises(RuntimeError, match="other parameters"):
         integrate.run(q, tmp_path, setup.make_state, log=lambda *_: None)
+
+
+def test_resume_refuses_rewritten_initial_conditions(tmp_path):
+    """The same ics_file path with other contents (new ICs) is another run, named in the error."""
+    from solver.cosmology import Cosmology
+    from solver.ics import build
+
+    cosmo = Cosmology()
+    cfg = {"box_mpc_h": 20.0, "n_parent": 8, "seed": 1, "z_start": 60.0,
+           "softening_fraction": 0.05}
+    ics = tmp_path / "ics.h5"
+    build.write_ics(ics, build.parent(cfg, cosmo)[2], cosmo, 60.0, cfg)
+    p, setup = resolve({"setup": "cosmological_ics", "ics_file": str(ics), "z_end": 50.0,
+                        "output_redshifts": [55.0], "n_diagnostics": 2})
+    run = tmp_path / "run"
+    integrate.run(p, run, setup.make_state, log=lambda *_: None)
+    assert len(read_params(run / "final.h5")["ics_file_sha256"]) == 64
+    (run / "final.h5").unlink()
+    build.write_ics(ics, build.parent({**cfg, "seed": 2}, cosmo)[2], cosmo, 60.0, cfg)
+    with pytest.raises(RuntimeError, match="ics_file_sha256 differ"):
+        integrate.run(p, run, setup.make_state, log=lambda *_: None)
