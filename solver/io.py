@@ -92,6 +92,9 @@ def write_snapshot(path, state, params, units=CODE_UNITS, header=None):
         par.attrs.update({k: _attr(v) for k, v in params.items()})
         par.attrs["code_version"] = __version__
         par.attrs["git_commit"] = git_commit()
+        cosmological = "HubbleParam" in (header or {})
+        if cosmological:  # pynbody reads the cosmology here, not from the header
+            par.attrs.update({k: header[k] for k in TOOL_COSMOLOGY})
         gas = f.create_group("PartType0")
         # a run writes its scheme's fields; initial conditions (no scheme) every field they set
         mhd = SCHEMES[params["scheme"]].mhd if "scheme" in params else bool(state.B.any())
@@ -106,6 +109,11 @@ def write_snapshot(path, state, params, units=CODE_UNITS, header=None):
             dm = f.create_group("PartType1")
             for name, (key, dtype) in (DM_DATASETS | GRAVITY_DATASETS).items():
                 dm.create_dataset(name, data=state.arrays[key][ng:].astype(dtype))
+        if cosmological:  # physical values: no factors of a or h (EAGLE/SWIFT convention)
+            for group in f.values():
+                if isinstance(group, h5py.Group) and group.name.startswith("/PartType"):
+                    for dataset in group.values():
+                        dataset.attrs.update({"aexp-scale-exponent": 0.0, "h-scale-exponent": 0.0})
 
 
 def yt_load_kwargs(path):
@@ -189,7 +197,9 @@ def input_digests(params):
     return digests
 
 
-RUN_INDEPENDENT = ("threads", "checkpoint_seconds", "code_version", "git_commit")
+# /Parameters copies of the header's cosmology (for pynbody), derived from `cosmology`
+TOOL_COSMOLOGY = ("HubbleParam", "Omega0", "OmegaLambda", "OmegaBaryon")
+RUN_INDEPENDENT = ("threads", "checkpoint_seconds", "code_version", "git_commit", *TOOL_COSMOLOGY)
 
 
 def comparable(params):

@@ -9,11 +9,11 @@ What the tools need (the recipes to document in the README):
   ``unit_base`` must name *physical* units (("value", "cm") tuples, not the UnitLength_in_cm
   keys, which yt takes as comoving/h) and ``bounding_box`` the box (``yt_load`` below). It has no
   unit for MagneticField (dimensionless): ``ds.arr(B.d, "code_magnetic")`` gives gauss.
-* pynbody takes the units from /Units, the redshift from the header, but the cosmology (h,
-  Omega0, ...) only from /Parameters, which holds the run parameters: set them after loading
-  (``pynbody_load`` below), and then the age (idealised runs: the header's Time, else pynbody
-  gives the age of its default cosmology). MagneticField has no units: times
-  UnitMagneticField_in_gauss it is in gauss.
+* pynbody takes the units from /Units, the redshift from the header, the cosmology (h,
+  Omega0, ...) only from /Parameters (a cosmological snapshot copies it there, with the
+  datasets' aexp- and h-scale-exponents 0: physical, no h), and computes the age from it; an
+  idealised run's age must be set from the header's Time (``pynbody_load`` below).
+  MagneticField has no units: times UnitMagneticField_in_gauss it is in gauss.
 * GRAFIC levels: ``pynbody.load(folder)``, one particle a cell at the Zel'dovich position of
   its ic_velc* velocity (pynbody's growth rate), positions in comoving Mpc ("Mpc a").
 """
@@ -50,18 +50,13 @@ def yt_load(path):
 
 
 def pynbody_load(path):
-    """pynbody with the cosmology of the header (cosmological snapshots) and the age."""
+    """pynbody, with the age of an idealised run (pynbody would give its default cosmology's
+    age today; a cosmological snapshot's /Parameters give it the cosmology, so the age)."""
     s = pynbody.load(str(path))
     with h5py.File(path, "r") as f:
-        hd = f["Header"].attrs
-        if "HubbleParam" in hd:
-            s.properties.update(h=float(hd["HubbleParam"]), omegaM0=float(hd["Omega0"]),
-                                omegaL0=float(hd["OmegaLambda"]),
-                                omegaB0=float(hd["OmegaBaryon"]))
-            s.properties["time"] = pynbody.analysis.cosmology.age(s) * pynbody.units.Gyr
-        else:  # pynbody would give the age of its default cosmology today
-            s.properties["time"] = float(hd["Time"] * f["Units"].attrs["UnitTime_in_s"]) \
-                * pynbody.units.s
+        if "HubbleParam" not in f["Header"].attrs:
+            s.properties["time"] = float(f["Header"].attrs["Time"]
+                                         * f["Units"].attrs["UnitTime_in_s"]) * pynbody.units.s
     return s
 
 
@@ -210,8 +205,11 @@ def test_pynbody_reads_a_cosmological_snapshot_in_physical_units(zoom_ics):
     assert (len(s.gas), len(s.dm)) == (state.n_gas, state.n - state.n_gas)
     assert s.properties["a"] == pytest.approx(1 / (1 + Z), rel=F64)
     assert s.properties["z"] == pytest.approx(Z, rel=F64)
-    # pos, vel, mass carry no factors of a or h (pynbody adds them only if /Parameters has
-    # HubbleParam): plain cgs multiples
+    for key, value in (("h", COSMO.h), ("omegaM0", COSMO.omega_m),
+                       ("omegaL0", COSMO.omega_lambda), ("omegaB0", COSMO.omega_b)):
+        assert s.properties[key] == pytest.approx(value, rel=F64), key
+    # pos, vel, mass carry no factors of a or h (the datasets' aexp- and h-scale-exponents are
+    # 0): plain cgs multiples
     for key in ("pos", "vel", "mass"):
         assert not {"a", "h"} & set(str(s[key].units).replace("**", " ").split()), s[key].units
     check_pynbody(s, parts)
