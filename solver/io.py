@@ -19,6 +19,7 @@ import pandas as pd
 from . import __version__
 from .schemes import SCHEMES
 from .state import Box, State
+from .units import IDEALISED
 
 # contract name -> (state array, dtype)
 GAS_DATASETS = {
@@ -37,8 +38,6 @@ GRAVITY_DATASETS = {"Softening": ("soft", "f8"), "Acceleration": ("acc_grav", "f
                     "Potential": ("phi", "f8")}
 MHD_DATASETS = {"MagneticField": ("B", "f8"), "DivB": ("divB", "f8"), "Psi": ("psi", "f8"),
                 "AlphaB": ("alpha_B", "f8")}
-CODE_UNITS = {"UnitLength_in_cm": 1.0, "UnitMass_in_g": 1.0, "UnitVelocity_in_cm_per_s": 1.0,
-              "UnitTime_in_s": 1.0, "UnitMagneticField_in_gauss": 1.0}
 
 
 @contextlib.contextmanager
@@ -70,7 +69,7 @@ def _attr(value):
     return value
 
 
-def write_snapshot(path, state, params, units=CODE_UNITS, header=None):
+def write_snapshot(path, state, params, units=IDEALISED.snapshot_attrs, header=None):
     """Write ``state`` with its run ``params`` to ``path`` (atomically): gas as PartType0, dark
     matter as PartType1; ``header`` adds attributes (e.g. the cosmology's)."""
     ng = state.n_gas

@@ -1,7 +1,9 @@
 """The code unit systems, and astropy at the edges.
 
 Idealised tests run in dimensionless code units (G = 1 where gravity is on; magnetic pressure
-B^2/2, i.e. mu0 = 1). Cosmological runs use physical (not comoving) units:
+B^2/2, i.e. mu0 = 1), written to snapshots as the nominal cgs system IDEALISED (1 cm, 1 g,
+1 cm/s, so 1 code unit of B is sqrt(4 pi) gauss). Cosmological runs use physical (not comoving)
+units:
 
     length kpc, mass 1e10 Msun, velocity km/s  ->  time kpc/(km/s) = 0.9778 Gyr,
     G = 43009.2 kpc (km/s)^2 / (1e10 Msun),
@@ -68,6 +70,7 @@ class UnitSystem:
 
 
 COSMO = UnitSystem(1.0 * u.kpc, 1e10 * u.Msun, 1.0 * u.km / u.s)
+IDEALISED = UnitSystem(1.0 * u.cm, 1.0 * u.g, 1.0 * u.cm / u.s)
 
 # The cosmological gas is fully ionised hydrogen (the paper's sec. 4.3): mean molecular weight
 # 1/2, so u = kT / ((gamma - 1) mu m_p).

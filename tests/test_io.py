@@ -22,6 +22,10 @@ def test_snapshot_layout(tmp_path):
         for key in ("UnitLength_in_cm", "UnitMass_in_g", "UnitVelocity_in_cm_per_s",
                     "UnitTime_in_s", "UnitMagneticField_in_gauss"):
             assert key in f["Units"].attrs
+        un = f["Units"].attrs
+        # B in gauss: B_G^2 / 8 pi is the code's magnetic pressure B^2 / 2 in cgs
+        assert un["UnitMagneticField_in_gauss"] ** 2 / (8 * np.pi) == pytest.approx(
+            0.5 * un["UnitMass_in_g"] / (un["UnitLength_in_cm"] * un["UnitTime_in_s"] ** 2))
         par = f["Parameters"].attrs
         assert par["setup"] == "sedov" and "git_commit" in par and "code_version" in par
         gas = f["PartType0"]
