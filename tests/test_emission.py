@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 from astropy import constants as const
 from astropy import units as u
+from scipy.integrate import quad
 from scipy.special import gamma as gamma_fn
+from scipy.special import kv
 
 from solver.analysis import emission as E
 from solver.analysis.projection import PHI_TABLE, pixel_centres, project
@@ -212,6 +214,29 @@ def hand_synchrotron(rho_code, T, B_gauss, nu=1.4e9, p=2.2):
     return (np.sqrt(3) * e ** 3 * C * B_gauss / (me * c ** 2 * (p + 1))
             * (2 * np.pi * me * c * nu / (3 * e * B_gauss)) ** (-(p - 1) / 2)
             * gamma_fn(p / 4 + 19 / 12) * gamma_fn(p / 4 - 1 / 12))
+
+
+@pytest.mark.parametrize("B_gauss", [1e-6, 3e-6])
+def test_synchrotron_coefficient_is_the_power_law_integral(B_gauss):
+    """Eq. 14 against its derivation: the single-electron spectrum (Rybicki & Lightman 1979,
+    eqs 6.17-6.18, per Hz, pitch angle 90 deg) P_nu = sqrt(3) e^3 B F(nu / nu_c) / (m_e c^2),
+    nu_c = 3 gamma^2 e B / (4 pi m_e c), F(x) = x int_x^inf K_5/3, integrated numerically over
+    N(gamma) = gamma^-p (C = 1). They agree to the quadrature's accuracy (2e-8 measured; 1e-6
+    allowed), where a 2 pi (per omega against per Hz) would be 3x off."""
+    e = const.e.esu.value
+    me, c, p, nu = const.m_e.cgs.value, const.c.cgs.value, E.P_INDEX, 1.4e9
+    a = nu / (3 * e * B_gauss / (4 * np.pi * me * c))  # nu / nu_c = a / gamma^2
+
+    def F(x):  # below t = 1 in ln t, where K_5/3 ~ t^-5/3 is steep
+        head = quad(lambda s: kv(5 / 3, np.exp(s)) * np.exp(s), np.log(x), 0.0)[0] if x < 1 else 0
+        return x * (head + quad(lambda t: kv(5 / 3, t), max(x, 1.0), np.inf)[0])
+
+    # gamma = sqrt(a / x): N dgamma = (a / x)^(-p/2) sqrt(a) x^(-3/2) dx / 2
+    integral = quad(lambda x: F(x) * (a / x) ** (-p / 2) * 0.5 * np.sqrt(a) * x ** -1.5,
+                    1e-10, 60, limit=400, points=[1e-6, 1e-3, 0.1, 1, 5])[0]
+    j = np.sqrt(3) * e ** 3 * B_gauss / (me * c ** 2) * integral
+    assert E.synchrotron_coefficient(nu, p) * B_gauss ** ((p + 1) / 2) == pytest.approx(j,
+                                                                                      rel=1e-6)
 
 
 def test_synchrotron_slab():
