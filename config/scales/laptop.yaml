@@ -69,14 +69,16 @@ zoom:
 
 # the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z);
 # the geometric opening criterion (theta = 0.7, quadrupoles: rms force error 2e-3) costs a
-# quarter of the relative one
+# quarter of the relative one. Measured: standard (48,954 particles) 4.6e7 updates, 4.5-20 min
+# on 2 threads (shared machine), 370 MB; high (270,266) 2.9e8 updates, 77-79 min on 1 thread
+# each (the two at once), 750 MB
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
   params: {opening_criterion: geometric}
   resolutions:
     standard: {threads: 2, resources: {mem_mb: 4000, runtime: 600}}
-    high: {threads: 2, resources: {mem_mb: 8000, runtime: 2880}}
+    high: {threads: 2, resources: {mem_mb: 2000, runtime: 480}}
   analysis: {mem_mb: 4000, runtime: 30}
   slices: {pixels: 256, width_kpc: 4000.0}
   emission: {pixels: 256, width_kpc: 2900.0}
