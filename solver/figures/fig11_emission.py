@@ -43,8 +43,8 @@ def plot(maps, fits, out):
                        vmin=top - DECADES, vmax=top, interpolation="nearest")
         radio = arrays[f"I_R_{plane}"] * jy
         if np.nanmax(radio) > CONTOURS_JY[0]:
-            ax.contour(radio, levels=CONTOURS_JY, extent=tuple(ext), colors="white",
-                       linewidths=0.8)
+            ax.contour(radio, levels=CONTOURS_JY, origin="lower", extent=tuple(ext),
+                       colors="white", linewidths=0.8)  # extent as imshow's: pixel edges
         ax.set_xlabel(f"${plane[0]}$ [Mpc]")
         ax.set_ylabel(f"${plane[1]}$ [Mpc]")
         ax.set_title(f"{plane.upper()}: " + r"$\log_{10} I_X$, $I_R$ contours at "
