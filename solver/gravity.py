@@ -1,5 +1,6 @@
 """Self-gravity of isolated (non-periodic) 3D domains: a Barnes-Hut walk over the project's
-binary radix tree (solver/tree.py) with spline softening; gas and dark matter together.
+binary radix tree (solver/tree.py) with spline softening, gas and dark matter together; for
+cosmological runs the short-range half of TreePM, whose long-range half is solver/pm.py.
 
 Softening. Each particle carries a Plummer-equivalent softening eps (the GADGET-2 convention, the
 numbers papers quote); its mass is spread as the M4 kernel with support h = 2.8 eps (Monaghan &
@@ -10,107 +11,64 @@ momentum to round-off); (ii) in a zoom the heavy, coarse particles that stray in
 region stay as soft for the light particles as for each other, instead of about half as soft with
 the average (eps_i + eps_j)/2, which would let them scatter the fine particles; (iii) the tree needs
 only the largest softening in a node (tree.refit's node radius) to know when every pair in it is
-Newtonian. With gas softened like the finest dark-matter level, pairs inside the high-resolution
-region all use that one softening.
+Newtonian.
 
-Walk. Nodes carry mass, centre of mass and the traceless quadrupole about it (tree.multipoles,
-a bottom-up pass like tree.refit). A node is accepted for a target at x if
-    |x - com| > l/theta + delta   (l: longest side of the node's bounding box, delta: the offset
-                                   of the com from the box centre; Barnes 1994, GADGET-2)
-and the gap between x and the node's box exceeds max(h_x, h_max(node)), so that every pair in it
-is Newtonian (and no node containing the target is ever accepted); otherwise it is opened, and the
-particles of an opened leaf are summed directly with the spline. Targets are walked in groups of up
-to GROUP_SIZE (those inside one node) that decide together where their bounding box allows and per
-target elsewhere, carrying a bit mask of the members still walking; accepted nodes and opened leaves
-are evaluated from lists, vectorised over the targets. Each target receives exactly the terms of
-its own walk, in the same order: the forces of an active subset equal those of a full evaluation
-bit for bit. Potentials come with the accelerations at no extra walk (self-pair excluded, zero at
-infinity). ``refit`` keeps the topology but recomputes boxes and moments, so the accuracy holds
-after particles move; only the cost drifts until the next ``build``.
+Walk. Nodes carry mass, centre of mass, the traceless quadrupole about it and its trace
+(tree.multipoles). A node is accepted for a target at x only if the gap between x and the node's
+box exceeds max(h_x, h_max(node)), so that every pair in it is Newtonian, and
+    relative (the default): G M l^3 / r^5 <= alpha |a_old|, the size of the octupole term the
+        quadrupole expansion leaves out, against the target's acceleration of the previous step
+        (GADGET-2's eq. 18 with the exponents of the expansion's order; l: longest side of the
+        node's box, r = |x - com|), and x outside the cube of half-side 0.6 l about the box
+        centre (GADGET-2's safeguard); a run's first force uses the geometric one for a_old;
+    geometric: r > l/theta + delta (delta: the offset of the com from the box centre; Barnes 1994).
+Otherwise the node is opened, and the particles of an opened leaf are summed directly. Targets
+walk in groups (those inside one node) that decide together where their bounding box allows and
+per target elsewhere, carrying a bit mask of the members still walking; accepted nodes and opened
+leaves are evaluated from lists, in loops over the targets that vectorise (dense masks) or one
+target at a time (sparse ones), with the same arithmetic either way: a target receives exactly
+the terms of its own walk in the same order, so the forces of an active subset equal those of a
+full evaluation bit for bit. Potentials come with the accelerations (self-pair excluded, zero at
+infinity). ``refit`` keeps the topology but recomputes boxes and moments.
 
-Relative criterion (``field(..., a_old=|a| of the previous step, alpha=ALPHA)``): GADGET-2's
-eq. 18 (Springel 2005): a node of mass M and size l (longest side) at r = |x - com| is accepted if
-G M l^2 / r^4 <= alpha |a_old| of the target, and only if the target lies outside the cube of
-half-side 0.6 l about the node's box centre (GADGET-2's safeguard) and the softening condition above
-holds. As in GADGET-2 the first force of a run uses the geometric criterion to get a_old. The group
-walk keeps its exactness: the group accepts all at once only where its nearest point at its
-smallest tolerance would, opens all where its farthest point at its largest would not, and
-decides per target otherwise. Why it is needed: on a nearly homogeneous distribution (the
-cosmological initial conditions, an expanding uniform sphere) the force in the inner region is the
-small residue of cancelling shells, and a fixed opening angle leaves a systematic radial bias
-(mean (a_tree - a_direct).r / a_direct.r over the inner half), which the growth factor amplifies
-(x47 from z = 60 to 0: -1% makes the inner region expand 7.8% faster than a(t); direct
-summation -0.07%). With eq. 18 the tolerance scales with the target's own small |a|. Measured
-(2 threads, shared machine; us per particle, all particles active):
-    zeldovich sphere, 16^3 grid (N = 2176)   inner-half bias
-             geometric theta 0.7 / 0.5 / 0.3:  -9.7e-3 / -5.1e-3 / -1.6e-4
-             relative alpha 5e-3 / 1e-3 / 5e-4 / 2.5e-4 / 1.5e-4 / 1e-4:
-                        -1.6e-3 / -2.8e-4 / -2.1e-4 / -1.2e-4 / -7.0e-5 / -4.4e-5
-    zeldovich sphere, 32^3 grid (N = 17256)  inner-half bias, rms error, us/particle
-             geometric theta 0.7:  -7.1e-3  5.7e-3   2.8
-             geometric theta 0.3:  -2.2e-4  2.0e-4   6.7
-             geometric theta 0.2:  -1.1e-4  5.3e-5  10.0
-             relative alpha 1.5e-4: -7.0e-5 4.9e-5  11.6
-    clustered Plummer (benchmarks/bench_gravity.py; all / 10% / 1% active)  rms error, us/target
-      N = 2e4  geometric theta 0.7:  2.5e-3   2.9 /  5.6 / 13.5
-               geometric theta 0.3:  1.2e-4  10.7 / 19.0 / 29.8
-               relative alpha 1e-3:  3.9e-4   5.2 /  9.3 / 17.6
-               relative alpha 1.5e-4: 7.0e-5 10.1 / 18.3 / 27.8
-      (N = 1e5, a busier machine: theta 0.7 1.8e-3 at 3.4, theta 0.3 8.2e-5 at 22, relative
-      1.5e-4 6.8e-5 at 22 us/target with all active; the test's N = 2e4 max errors: theta 0.3
-      1.4e-3, relative 1.5e-4 2.5e-4)
-The bias falls about as alpha^0.8, so GADGET's usual alpha = 0.005 (tuned for monopole trees on
-clustered matter) is far from enough here: the default ALPHA = 1.5e-4 is the value that brings
-the inner-half bias below 1e-4 (-7e-5 at both resolutions; scaled by the growth, an excess
-expansion below ~0.08%, direct summation's level) with margin. It costs ~4x the theta-0.7 walk
-and 1.7x the theta-0.3 one on the sphere (where theta 0.3 leaves twice the allowed bias and 0.2
-is borderline at 0.9x the cost), and on clustered matter about what theta 0.3 costs, with a
-smaller rms and a 6x smaller maximum error. The geometric theta 0.7 stays the criterion of
-``field`` without a_old (the first force of a run, and runs without a linear-growth phase, where
-a 1e-3 force bias is harmless).
+TreePM split (``field(..., split=r_s)``). The Newtonian kernel is split as erfc(r/2 r_s)/r +
+erf(r/2 r_s)/r (GADGET-2, Springel 2005 sec. 3); the walk sums the first, with the factors of
+split_factors on the monopole, quadrupole and trace terms, and skips nodes beyond
+r_cut = CUTOFF r_s (where the short-range force is 1e-4 of Newton's) unless they lie within the
+softening, whose pairs are summed here whatever r_cut (the mesh's part is not softened).
 
-Accuracy, two-species Plummer sphere (20% gas eps 0.005, 80% dark matter of 4x the mass, eps 0.01),
-rms relative force error against direct summation: default theta = 0.7 with quadrupoles
-1.8e-3 (N = 1e5), 1.3e-3 (1e6), 2.6e-3 (the test's 2e4); theta 0.5 quadrupole 4.8e-4 (1e5);
-monopoles need theta 0.5 for 2e-3. Potentials: rms 1.2e-4 at the default.
-
-Why this and not pytreegrav (1.5.0; the same spline and max softening; grouped walk, group_size 8),
-measured with benchmarks/bench_gravity.py --pytreegrav on 2 threads (a shared machine, load 8-10
-on its 2 cores, so wall times are ~2x inflated for both; taken back to back), in us per target
-with all / 10% / 1% of the particles active, and the rms force error:
-    N = 1e5  this, quadrupole, theta 0.5:  20.1 / 33.7 /  56.7  (4.8e-4)
-             this, quadrupole, theta 0.7:  10.8 / 18.2 /  31.3  (1.8e-3)
-             pytreegrav, quad, theta 0.7:  29.8 / 49.3 / 164    (7.8e-4)
-             pytreegrav, quad, theta 0.5:  54.9 / 97.7 / 203    (2.0e-4)
-    N = 1e6  this, quadrupole, theta 0.5:  21.2 / 33.8 /  51.5  (3.1e-4)
-             this, quadrupole, theta 0.7:  12.8 / 19.9 /  33.8  (1.3e-3)
-             pytreegrav, quad, theta 0.7:  42.9 / 60.8 / 203    (8.3e-4)
-             pytreegrav, quad, theta 0.5:  64.2 / 136  / 328    (1.9e-4)
-At equal or better accuracy this walk is 1.5-2x faster for full steps and 3-4x for the small active
-sets that dominate block timesteps. Further: pytreegrav has no refit (its build, 0.6-1.0
-us/particle, every step, against a refit of 0.15-0.4 us/particle here; build 0.5-1.0); its
-jitclass tree cannot be cached, so every process (each run, each test session) pays ~52 s of
-compilation before its first force (here ~10 s once, then cached); and its grouped walk makes a
-particle's force depend on which others are active (subset against full: rms 8.7e-4, max 0.9% at
-N = 2e4), which this walk avoids.
+Why TreePM for cosmological runs. On nearly homogeneous matter (the initial conditions, an
+expanding uniform sphere) the force on a particle is the small residue of large cancelling
+contributions from distant shells, and a tree's truncation errors do not cancel: they bias the
+residue radially (the same for lattices and random points, and with a randomly shifted tree, so
+neither discreteness nor the tree's alignment), and the linear growth factor amplifies the bias
+(x47 from z = 60 to 0: a -1% bias makes the inner region expand 8% too fast). A tree alone needs
+the relative criterion at alpha ~1e-4 to bring it below 1e-4, at several times the cost; with the
+distant shells on the mesh, which convolves the density exactly, the short-range walk at the
+default alpha leaves 1e-6. benchmarks/bench_gravity.py measures the errors (the homogeneous
+sphere's bias, rms errors on clustered matter and on the laptop zoom at z = 60 and 0, against
+direct summation) and the costs (microseconds per target with all, 10% and 1% active), and
+benchmarks/GRAVITY.md keeps the tables, with the comparison against pytreegrav that chose this
+walk over it.
 
 Units: G is a parameter (default 1, code units): a_i = -G sum_j m_j (x_i - x_j)/r_ij^3 and phi_i =
--G sum_j m_j/r_ij (softened inside h_ij), in whatever units pos, mass and G share. Periodic boxes
-are not handled here (they need Ewald or a mesh).
+-G sum_j m_j/r_ij (softened inside h_ij), in whatever units pos, mass and G share.
 
 For the integrator (all particles, gas and dark matter, in one set of arrays):
     tree = GravityTree()                        # quadrupole=True, leaf 8, groups of 63
     tree.build(pos, mass, eps)                  # after any reordering of the arrays; O(N log N)
     tree.refit(pos)                             # other steps, after the drift (same indexing)
-    acc, phi = tree.field(targets, theta=THETA, quadrupole=True, G=G)   # (nt, 3), (nt,)
-    # later steps, GADGET-2's relative criterion with the previous |a| of the targets:
-    acc, phi = tree.field(targets, G=G, a_old=a_old[targets], alpha=ALPHA)
+    acc, phi = tree.field(targets, theta=THETA, G=G)                    # geometric, (nt, 3), (nt,)
+    acc, phi = tree.field(targets, G=G, a_old=a_old[targets])           # relative criterion
+    acc, phi = tree.field(targets, G=G, a_old=..., split=mesh.r_s)      # TreePM's short range
     dt = gravity_timestep(a_total[targets], eps[targets], eta=ETA)
     e_pot = potential_energy(mass, phi_all)     # at synchronisation points, targets=None
 The tree keeps its own Morton-ordered copy and a map from the caller's indices, so it does not
 reorder the caller's arrays; but a refit assumes the indexing of its build, so rebuild after the
 state is reordered (e.g. after the SPH tree's sort).
 """
+import math
+
 import numba
 import numpy as np
 from numba import njit, prange
@@ -119,11 +77,12 @@ from .tree import STACK, build_nodes, morton_keys, multipoles, refit
 
 SUPPORT = 2.8     # spline support h = 2.8 eps (eps: Plummer-equivalent softening, GADGET-2)
 THETA = 0.7       # default opening angle (with quadrupoles)
-ALPHA = 1.5e-4    # default tolerance of the relative criterion G M l^2 / r^4 <= alpha |a_old|
+ALPHA = 1e-3      # default tolerance of the relative criterion G M l^3 / r^5 <= alpha |a_old|
 SAFEGUARD = 0.6   # relative criterion: open any node whose cube of half-side 0.6 l holds the target
 LEAF_SIZE = 8     # particles per leaf of the gravity tree
 GROUP_SIZE = 63   # targets sharing one walk (<= 63: one bit each in the walk's mask)
 ETA = 0.025       # gravitational timestep parameter, dt = sqrt(2 eta eps / |a|)
+CUTOFF = 6.5      # TreePM: no short-range interaction beyond r_cut = CUTOFF r_s (f1 = 1e-4 there)
 
 
 # -- the softened pair interaction --------------------------------------------------------------
@@ -168,17 +127,25 @@ def _opening_radii(node_lo, node_hi, node_com, theta, out):
 
 
 @njit(cache=True, parallel=True)
-def _relative_nodes(node_lo, node_hi, node_mass, ml2, ctr, half):
-    """Per node, for the relative criterion: M l^2 (l the longest side of its bounding box), the
-    box centre and the half-side SAFEGUARD * l of the cube around it that no accepted node's
-    target may lie in (GADGET-2, forcetree.c)."""
+def _relative_nodes(node_lo, node_hi, node_mass, order, err2, ctr, half):
+    """Per node, for the relative criterion: (M l^order)^2 (l the longest side of its bounding
+    box), the box centre and the half-side SAFEGUARD * l of the cube around it that no accepted
+    node's target may lie in (GADGET-2, forcetree.c)."""
     for nd in prange(node_lo.shape[0]):
         l = 0.0
         for k in range(3):
             l = max(l, node_hi[nd, k] - node_lo[nd, k])
             ctr[nd, k] = 0.5 * (node_lo[nd, k] + node_hi[nd, k])
-        ml2[nd] = node_mass[nd] * l * l
+        e = node_mass[nd] * l ** order
+        err2[nd] = e * e
         half[nd] = SAFEGUARD * l
+
+
+@njit(cache=True, inline="always")
+def _rpow(r2, npow):
+    """r2^npow for npow 4 or 5, branch-free."""
+    r8 = (r2 * r2) * (r2 * r2)
+    return r8 * r2 if npow == 5 else r8
 
 
 @njit(cache=True)
@@ -217,45 +184,146 @@ def _groups(ranks, gnode, gmax):
     return gs[:ng + 1].copy()
 
 
+# -- the short-range kernel of TreePM (the long-range part: solver/pm.py) ----------------------
+@njit(cache=True, inline="always", error_model="numpy")
+def split_factors(u):
+    """(f0, f1, f2, f3) at u = r / 2 r_s of the split of -1/r into erfc(u)/r (short range) and
+    erf(u)/r (long range):
+        f0 = erfc u,  f1 = f0 + 2u e,  f2 = f1 + 4/3 u^3 e,  f3 = f2 + 8/15 u^5 e,  e = exp(-u^2)/sqrt pi
+    the factors of the Newtonian potential, force and quadrupole terms (1 at r << r_s; the
+    radial derivatives phi'/r, (phi'/r)'/r, ((phi'/r)'/r)'/r of -f0/r are f1/r^3, -3 f2/r^5,
+    15 f3/r^7). Branch-free arithmetic so that loops over targets vectorise (a table lookup or
+    a libm exp does not): exp(-u^2) as the 32nd power of a degree-10 Taylor polynomial at
+    -u^2/32 and erfc by Abramowitz & Stegun 7.1.26, absolute error 1.4e-7 (tested); u is
+    clamped at 4.5, where f3 < 1e-6 (no interaction reaches it: CUTOFF / 2 = 3.25)."""
+    u = min(u, 4.5)
+    y = -u * u / 32.0
+    e = 1.0 + y * (1.0 + y * (1 / 2 + y * (1 / 6 + y * (1 / 24 + y * (1 / 120 + y * (
+        1 / 720 + y * (1 / 5040 + y * (1 / 40320 + y * (1 / 362880 + y / 3628800)))))))))
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    t = 1.0 / (1.0 + 0.3275911 * u)
+    f0 = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (
+        -1.453152027 + t * 1.061405429)))) * e
+    e *= 0.5641895835477563  # 1 / sqrt(pi)
+    u3 = u * u * u
+    f1 = f0 + 2.0 * u * e
+    f2 = f1 + 4.0 / 3.0 * u3 * e
+    f3 = f2 + 8.0 / 15.0 * u3 * u * u * e
+    return f0, f1, f2, f3
+
+
+@njit(cache=True, error_model="numpy")
+def long_range_pair(r, rs):
+    """(fac, pot) of the long-range kernel at r: acceleration -fac d, potential -pot (G = 1):
+    fac = (erf u - 2u exp(-u^2)/sqrt pi) / r^3 and pot = erf(u) / r, finite at r = 0 (a series
+    below u = 0.05, where the difference cancels)."""
+    u = 0.5 * r / rs
+    if u < 0.05:
+        u2 = u * u
+        c = 2.0 / math.sqrt(math.pi)
+        return (c * (2.0 / 3.0 - 0.4 * u2 + u2 * u2 / 7.0 - u2 * u2 * u2 / 27.0) / (8.0 * rs ** 3),
+                c * (1.0 - u2 / 3.0 + u2 * u2 / 10.0) / (2.0 * rs))
+    return ((math.erf(u) - 2.0 * u * math.exp(-u * u) / math.sqrt(math.pi)) / r ** 3,
+            math.erf(u) / r)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _short_pair(r2, h, rs, inv2rs):
+    """(fac, pot) of the short-range part of spline_pair (rs > 0, inv2rs = 0.5 / rs): Newtonian
+    pairs f1/r^3 and f0/r (as in the vectorised pass of _flush_leaves, bit for bit), softened
+    ones the spline minus the long-range kernel."""
+    if r2 >= h * h:
+        rinv = 1.0 / np.sqrt(r2)
+        f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
+        return f1 * (rinv * rinv * rinv), f0 * rinv
+    fac, pot = spline_pair(r2, h)
+    lfac, lpot = long_range_pair(np.sqrt(r2), rs)
+    return fac - lfac, pot - lpot
+
+
 # -- the walk -----------------------------------------------------------------------------------
 @njit(cache=True, inline="always", error_model="numpy")
-def _node_field(dx, dy, dz, m, q0, q1, q2, q3, q4, q5, quad):
-    """Field of a node (mass m, quadrupole q) at d = x - com: a = -m d/r^3 + Q d/r^5
-    - 5/2 (d.Q.d) d/r^7, phi = -m/r - (d.Q.d)/(2 r^5)  (G = 1)."""
+def _node_field(dx, dy, dz, m, q0, q1, q2, q3, q4, q5, tr, quad, split, inv2rs):
+    """Field of a node (mass m, second moments q = traceless Q and trace T) at d = x - com:
+    a = -f1 m d/r^3 + f2 Q d/r^5 - 5/2 f3 (d.Q.d) d/r^7 + 5/2 (f2 - f3) T d/r^5,
+    phi = -f0 m/r - f2 (d.Q.d)/(2 r^5) + (f1 - f2) T/(2 r^3)  (G = 1), with the f_n of
+    split_factors for the short-range kernel (split, inv2rs = 1 / 2 r_s) and f_n = 1 for
+    Newton's, where
+    the trace terms vanish (the multipole expansion of the kernel, sec. 2 of Springel 2005 for
+    monopoles; the trace enters because the split kernel is not harmonic)."""
     r2 = dx * dx + dy * dy + dz * dz
     rinv = 1.0 / np.sqrt(r2)
     rinv2 = rinv * rinv
-    mr3 = m * rinv * rinv2
+    f0 = 1.0
+    f1 = 1.0
+    f2 = 1.0
+    f3 = 1.0
+    if split:
+        f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
+    mr3 = m * rinv * rinv2 * f1
     ax = -mr3 * dx
     ay = -mr3 * dy
     az = -mr3 * dz
-    p = -m * rinv
+    p = -m * rinv * f0
     if quad:
         qx = q0 * dx + q3 * dy + q4 * dz
         qy = q3 * dx + q1 * dy + q5 * dz
         qz = q4 * dx + q5 * dy + q2 * dz
         dqd = dx * qx + dy * qy + dz * qz
         r5 = rinv2 * rinv2 * rinv
-        f = 2.5 * dqd * r5 * rinv2
-        ax += qx * r5 - f * dx
-        ay += qy * r5 - f * dy
-        az += qz * r5 - f * dz
-        p -= 0.5 * dqd * r5
+        c = -2.5 * f3 * dqd * r5 * rinv2
+        p -= 0.5 * f2 * dqd * r5
+        if split:
+            c += 2.5 * (f2 - f3) * tr * r5
+            p += 0.5 * (f1 - f2) * tr * r5 * r2
+        ax += f2 * qx * r5 + c * dx
+        ay += f2 * qy * r5 + c * dy
+        az += f2 * qz * r5 + c * dz
     return ax, ay, az, p
 
 
 LIST_CAP = 1024   # interaction-list entries buffered per group before they are evaluated
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, quad, split, inv2rs,
+              ax, ay, az, ap):
+    """The field of one node on the targets whose lane is on (called with constant flags; every
+    lane is computed and the others get +0, so that the loop vectorises)."""
+    for t in range(gn):
+        fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1, q2, q3, q4,
+                                    q5, tr, quad, split, inv2rs)
+        ax[t] += fx if on[t] else 0.0
+        ay[t] += fy if on[t] else 0.0
+        az[t] += fz if on[t] else 0.0
+        ap[t] += p if on[t] else 0.0
+
+
+@njit(cache=True, inline="always")
+def _lanes(msk, gn, on):
+    """on[t] = bit t of the mask; returns whether the lanes are dense enough (a quarter) to be
+    computed all in one vectorised loop rather than one by one (the same arithmetic either
+    way, so a target's result does not depend on the path)."""
+    n = 0
+    for t in range(gn):
+        on[t] = (msk >> t) & 1 == 1
+        n += on[t]
+    return 4 * n >= gn
+
+
 @njit(cache=True, error_model="numpy")
-def _flush_nodes(nodes, masks, ne, full, gn, tx, ty, tz, node_mass, node_com, node_quad, quad,
+def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, node_mass, node_com, node_quad, quad, rs, on,
                  ax, ay, az, ap):
-    """Add the field of the listed nodes to the targets in each entry's mask. (The full-mask loop
-    vectorises; lanes and the scalar loop do the same IEEE operations, so a target's result does
-    not depend on the path it took.)"""
+    """Add the field of the listed nodes to the targets in each entry's mask."""
+    split = rs > 0.0
+    inv2rs = 0.5 / rs if split else 0.0
     for e in range(ne):
         nd = nodes[e]
-        msk = masks[e]
+        dense = _lanes(masks[e], gn, on)
         cx = node_com[nd, 0]
         cy = node_com[nd, 1]
         cz = node_com[nd, 2]
@@ -266,82 +334,84 @@ def _flush_nodes(nodes, masks, ne, full, gn, tx, ty, tz, node_mass, node_com, no
         q3 = node_quad[nd, 3]
         q4 = node_quad[nd, 4]
         q5 = node_quad[nd, 5]
-        if msk == full:
-            if quad:
-                for t in range(gn):
-                    fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1, q2,
-                                                q3, q4, q5, True)
-                    ax[t] += fx
-                    ay[t] += fy
-                    az[t] += fz
-                    ap[t] += p
-            else:
-                for t in range(gn):
-                    fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1, q2,
-                                                q3, q4, q5, False)
-                    ax[t] += fx
-                    ay[t] += fy
-                    az[t] += fz
-                    ap[t] += p
-        else:
+        tr = node_quad[nd, 6]
+        if not dense:
             for t in range(gn):
-                if (msk >> t) & 1:
-                    fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1, q2,
-                                                q3, q4, q5, quad)
+                if on[t]:
+                    fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1,
+                                                q2, q3, q4, q5, tr, quad, split, inv2rs)
                     ax[t] += fx
                     ay[t] += fy
                     az[t] += fz
                     ap[t] += p
+        elif quad and split:  # constant flags in each loop, so that it vectorises
+            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, True, True,
+                      inv2rs, ax, ay, az, ap)
+        elif quad:
+            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, True, False,
+                      inv2rs, ax, ay, az, ap)
+        elif split:
+            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, False, True,
+                      inv2rs, ax, ay, az, ap)
+        else:
+            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, False, False,
+                      inv2rs, ax, ay, az, ap)
 
 
 @njit(cache=True, error_model="numpy")
-def _flush_leaves(nodes, masks, ne, full, gn, tx, ty, tz, th, tself, pos, mass, hs, start, end,
+def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, start, end, rs, on,
                   ax, ay, az, ap, soft):
-    """Add the softened pair forces of the particles of the listed leaves (self excluded).
+    """Add the softened pair forces of the particles of the listed leaves (self excluded), the
+    short-range part of them if rs > 0.
 
-    Full masks: a vectorised Newtonian pass over the targets flags the pairs inside the softening
-    (or at r = 0, which includes the target itself), and a scalar pass adds their spline terms
-    (the same arithmetic as the masked scalar loop)."""
+    A vectorised pass over all targets adds the Newtonian pairs of the lanes that are on and
+    flags those inside the softening (or at r = 0, which includes the target itself); a scalar
+    pass adds their spline terms."""
+    split = rs > 0.0
+    inv2rs = 0.5 / rs if split else 0.0
     for e in range(ne):
         nd = nodes[e]
-        msk = masks[e]
+        _lanes(masks[e], gn, on)
         for j in range(start[nd], end[nd]):
             xj = pos[j, 0]
             yj = pos[j, 1]
             zj = pos[j, 2]
             mj = mass[j]
             hj = hs[j]
-            if msk == full:
-                nsoft = 0
-                for t in range(gn):
+            nsoft = 0
+            for t in range(gn):
+                dx = tx[t] - xj
+                dy = ty[t] - yj
+                dz = tz[t] - zj
+                r2 = dx * dx + dy * dy + dz * dz
+                h = max(th[t], hj)
+                newton = on[t] & (r2 >= h * h) & (r2 > 0.0)
+                rinv = 1.0 / np.sqrt(r2) if newton else 0.0
+                fac = rinv * rinv * rinv  # as in spline_pair and _short_pair
+                pot = rinv
+                if split:
+                    f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
+                    fac = f1 * fac
+                    pot = f0 * pot
+                ax[t] -= mj * fac * dx
+                ay[t] -= mj * fac * dy
+                az[t] -= mj * fac * dz
+                ap[t] -= mj * pot
+                soft[t] = on[t] & (not newton)
+                nsoft += soft[t]
+            if nsoft == 0:
+                continue
+            for t in range(gn):
+                if soft[t] and j != tself[t]:
                     dx = tx[t] - xj
                     dy = ty[t] - yj
                     dz = tz[t] - zj
                     r2 = dx * dx + dy * dy + dz * dz
                     h = max(th[t], hj)
-                    newton = r2 >= h * h and r2 > 0.0
-                    rinv = 1.0 / np.sqrt(r2) if newton else 0.0
-                    fac = rinv * rinv * rinv  # as in spline_pair, so that both paths agree
-                    ax[t] -= mj * fac * dx
-                    ay[t] -= mj * fac * dy
-                    az[t] -= mj * fac * dz
-                    ap[t] -= mj * rinv
-                    soft[t] = not newton
-                    nsoft += not newton
-                if nsoft == 0:
-                    continue
-                m2 = 0
-                for t in range(gn):
-                    if soft[t]:
-                        m2 |= np.int64(1) << t
-            else:
-                m2 = msk
-            for t in range(gn):
-                if ((m2 >> t) & 1) and j != tself[t]:
-                    dx = tx[t] - xj
-                    dy = ty[t] - yj
-                    dz = tz[t] - zj
-                    fac, pot = spline_pair(dx * dx + dy * dy + dz * dz, max(th[t], hj))
+                    if split:
+                        fac, pot = _short_pair(r2, h, rs, inv2rs)
+                    else:
+                        fac, pot = spline_pair(r2, h)
                     ax[t] -= mj * fac * dx
                     ay[t] -= mj * fac * dy
                     az[t] -= mj * fac * dz
@@ -351,8 +421,14 @@ def _flush_leaves(nodes, masks, ne, full, gn, tx, ty, tz, th, tself, pos, mass, 
 @njit(cache=True, parallel=True, error_model="numpy")
 def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node_hi, node_hmax,
                   node_mass, node_com, node_quad, ropen2, quad, G, acc, phi, rel, tacc, node_ml2,
-                  node_ctr, node_half):
+                  node_ctr, node_half, npow, rs):
     """One walk per group of targets (ranks[gstart[g]:gstart[g+1]], tree order).
+
+    With a split scale rs > 0 the walk sums only the short-range kernel (split_factors), and a
+    node whose box lies beyond r_cut = CUTOFF rs of a target contributes nothing to it, unless
+    it is within their softening: the mesh's long-range part is not softened, so every pair
+    inside the softening must be summed here (spline minus long-range kernel), even where the
+    softening is wider than r_cut.
 
     A node is accepted for target t if |x_t - com| > l/theta + delta (ropen2) -- or, with ``rel``,
     if M l^2 <= tacc_t |x_t - com|^4 (tacc = alpha |a_old| / G per target, in the order of the
@@ -383,6 +459,8 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
         pz = np.zeros(gn)
         pp = np.zeros(gn)
         soft = np.empty(gn, np.bool_)
+        on = np.empty(gn, np.bool_)
+        okv = np.empty(gn, np.bool_)
         blo = np.empty(3)
         bhi = np.empty(3)
         hg = 0.0
@@ -418,11 +496,35 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
         stack[0] = 0
         mstack[0] = full
         sp = 1
+        rcut2 = (CUTOFF * rs) ** 2
         while sp > 0:
             sp -= 1
             nd = stack[sp]
             msk = mstack[sp]
             hn = node_hmax[nd]
+            if rs > 0.0:  # drop the targets beyond r_cut (and the softening) of the node's box
+                near2 = 0.0
+                far2 = 0.0
+                for k in range(3):
+                    d = max(node_lo[nd, k] - bhi[k], blo[k] - node_hi[nd, k], 0.0)
+                    near2 += d * d
+                    d = max(node_lo[nd, k] - blo[k], bhi[k] - node_hi[nd, k], 0.0)
+                    far2 += d * d
+                if near2 > max(rcut2, max(hg, hn) ** 2):
+                    continue
+                if far2 > rcut2:
+                    for t in range(gn):
+                        if (msk >> t) & 1:
+                            d = max(node_lo[nd, 0] - tx[t], tx[t] - node_hi[nd, 0], 0.0)
+                            g2 = d * d
+                            d = max(node_lo[nd, 1] - ty[t], ty[t] - node_hi[nd, 1], 0.0)
+                            g2 += d * d
+                            d = max(node_lo[nd, 2] - tz[t], tz[t] - node_hi[nd, 2], 0.0)
+                            g2 += d * d
+                            if g2 > max(rcut2, max(th[t], hn) ** 2):
+                                msk &= ~(np.int64(1) << t)
+                    if msk == 0:
+                        continue
             r2o = ropen2[nd]
             # the whole group: nearest/farthest point of its box from the com, box-box gap
             dmin2 = 0.0
@@ -450,52 +552,49 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                     c = node_ctr[nd, k]
                     if max(blo[k] - c, c - bhi[k], 0.0) >= hl:
                         out_g = True
-                all_ok = out_g and ml2 <= tamin * dmin2 * dmin2
-                some_ok = ml2 <= tamax * dmax2 * dmax2
+                all_ok = out_g and ml2 <= tamin * _rpow(dmin2, npow)
+                some_ok = ml2 <= tamax * _rpow(dmax2, npow)
             else:
                 all_ok = dmin2 > r2o
                 some_ok = dmax2 > r2o
             if all_ok and gap2 > hh * hh:
                 rest = 0
                 acc_msk = msk
-            elif some_ok:
-                rest = 0
+            elif some_ok:  # per target, in one vectorised pass over the lanes
                 cx = node_com[nd, 0]
                 cy = node_com[nd, 1]
                 cz = node_com[nd, 2]
                 for t in range(gn):
-                    if (msk >> t) & 1:
-                        dx = tx[t] - cx
-                        dy = ty[t] - cy
-                        dz = tz[t] - cz
-                        r2 = dx * dx + dy * dy + dz * dz
-                        if rel:
-                            ok = ml2 <= tacc[a0 + t] * r2 * r2 and (
-                                abs(tx[t] - node_ctr[nd, 0]) >= hl
-                                or abs(ty[t] - node_ctr[nd, 1]) >= hl
-                                or abs(tz[t] - node_ctr[nd, 2]) >= hl)
-                        else:
-                            ok = r2 > r2o
-                        if ok:
-                            d = max(node_lo[nd, 0] - tx[t], tx[t] - node_hi[nd, 0], 0.0)
-                            g2 = d * d
-                            d = max(node_lo[nd, 1] - ty[t], ty[t] - node_hi[nd, 1], 0.0)
-                            g2 += d * d
-                            d = max(node_lo[nd, 2] - tz[t], tz[t] - node_hi[nd, 2], 0.0)
-                            g2 += d * d
-                            h1 = max(th[t], hn)
-                            ok = g2 > h1 * h1
-                        if ok:
-                            acc_msk |= np.int64(1) << t
-                        else:
-                            rest |= np.int64(1) << t
+                    dx = tx[t] - cx
+                    dy = ty[t] - cy
+                    dz = tz[t] - cz
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if rel:
+                        ok = (ml2 <= tacc[a0 + t] * _rpow(r2, npow)) & (
+                            (abs(tx[t] - node_ctr[nd, 0]) >= hl)
+                            | (abs(ty[t] - node_ctr[nd, 1]) >= hl)
+                            | (abs(tz[t] - node_ctr[nd, 2]) >= hl))
+                    else:
+                        ok = r2 > r2o
+                    d = max(node_lo[nd, 0] - tx[t], tx[t] - node_hi[nd, 0], 0.0)
+                    g2 = d * d
+                    d = max(node_lo[nd, 1] - ty[t], ty[t] - node_hi[nd, 1], 0.0)
+                    g2 += d * d
+                    d = max(node_lo[nd, 2] - tz[t], tz[t] - node_hi[nd, 2], 0.0)
+                    g2 += d * d
+                    h1 = max(th[t], hn)
+                    okv[t] = ok & (g2 > h1 * h1)
+                for t in range(gn):
+                    acc_msk |= np.int64(okv[t]) << t
+                acc_msk &= msk
+                rest = msk & ~acc_msk
             if acc_msk != 0:
                 mnodes[nm] = nd
                 mmasks[nm] = acc_msk
                 nm += 1
                 if nm == LIST_CAP:
-                    _flush_nodes(mnodes, mmasks, nm, full, gn, tx, ty, tz, node_mass, node_com,
-                                 node_quad, quad, mx, my, mz, mp)
+                    _flush_nodes(mnodes, mmasks, nm, gn, tx, ty, tz, node_mass, node_com,
+                                 node_quad, quad, rs, on, mx, my, mz, mp)
                     nm = 0
             if rest == 0:
                 continue
@@ -511,13 +610,13 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 lmasks[nl] = rest
                 nl += 1
                 if nl == LIST_CAP:
-                    _flush_leaves(lnodes, lmasks, nl, full, gn, tx, ty, tz, th, tself, pos, mass,
-                                  hs, start, end, px, py, pz, pp, soft)
+                    _flush_leaves(lnodes, lmasks, nl, gn, tx, ty, tz, th, tself, pos, mass,
+                                  hs, start, end, rs, on, px, py, pz, pp, soft)
                     nl = 0
-        _flush_nodes(mnodes, mmasks, nm, full, gn, tx, ty, tz, node_mass, node_com, node_quad,
-                     quad, mx, my, mz, mp)
-        _flush_leaves(lnodes, lmasks, nl, full, gn, tx, ty, tz, th, tself, pos, mass, hs, start,
-                      end, px, py, pz, pp, soft)
+        _flush_nodes(mnodes, mmasks, nm, gn, tx, ty, tz, node_mass, node_com, node_quad, quad,
+                     rs, on, mx, my, mz, mp)
+        _flush_leaves(lnodes, lmasks, nl, gn, tx, ty, tz, th, tself, pos, mass, hs, start, end,
+                      rs, on, px, py, pz, pp, soft)
         for t in range(gn):
             acc[a0 + t, 0] = G * (mx[t] + px[t])
             acc[a0 + t, 1] = G * (my[t] + py[t])
@@ -564,7 +663,7 @@ class GravityTree:
         self.node_hmax = np.empty(nn)
         self.node_mass = np.empty(nn)
         self.node_com = np.empty((nn, 3))
-        self.node_quad = np.zeros((nn, 6))
+        self.node_quad = np.zeros((nn, 7))
         self.ropen2 = np.empty(nn)
         self.node_ml2 = np.empty(nn)
         self.node_ctr = np.empty((nn, 3))
@@ -586,11 +685,13 @@ class GravityTree:
         multipoles(self.pos, self.mass, self.start, self.end, self.child, self.node_mass,
                    self.node_com, self.node_quad, self.quadrupole)
         self._theta = None
-        self._relative = False  # node_ml2, node_ctr, node_half stale
+        self._relative = None  # the order node_ml2 holds (None: stale, as node_ctr, node_half)
 
-    def field(self, targets=None, theta=THETA, quadrupole=None, G=1.0, a_old=None, alpha=ALPHA):
+    def field(self, targets=None, theta=THETA, quadrupole=None, G=1.0, a_old=None, alpha=ALPHA,
+              split=0.0):
         """(acc (nt, 3), phi (nt,)) of the particles ``targets`` (indices into the arrays given to
-        build/refit; None: all), from all the other particles.
+        build/refit; None: all), from all the other particles; with ``split`` = r_s > 0 only the
+        short-range part erfc(r / 2 r_s) of TreePM (pm.MeshGravity gives the rest).
 
         Without ``a_old``: the geometric criterion |x - com| > l/theta + delta. With ``a_old``
         (per target, in the order of ``targets``: |a| of the previous step, shape (nt,), or the
@@ -611,22 +712,25 @@ class GravityTree:
                 a_old = np.sqrt(np.sum(a_old * a_old, axis=1))
             if a_old.shape != targets.shape:
                 raise ValueError(f"a_old has shape {a_old.shape}, targets {targets.shape}")
-            if not self._relative:
-                _relative_nodes(self.node_lo, self.node_hi, self.node_mass, self.node_ml2,
-                                self.node_ctr, self.node_half)
-                self._relative = True
+            order = 3 if quadrupole else 2
+            if self._relative != order:
+                _relative_nodes(self.node_lo, self.node_hi, self.node_mass, order,
+                                self.node_ml2, self.node_ctr, self.node_half)
+                self._relative = order
         elif theta != self._theta:
             _opening_radii(self.node_lo, self.node_hi, self.node_com, theta, self.ropen2)
             self._theta = theta
         r = self.rank[targets]
         srt = np.argsort(r, kind="stable")
         ranks = r[srt]
-        tacc = (alpha / float(G)) * a_old[srt] if rel else np.empty(0)
+        tacc = ((alpha / float(G)) * a_old[srt]) ** 2 if rel else np.empty(0)
         # a group shares one walk: the targets of one node holding about group_size/2 of them on
-        # average (sparse active sets: larger nodes; their members then walk together as far as
-        # the group's box allows, and the interactions of wide groups still vectorise)
+        # average (sparse active sets: larger nodes, their members walking together as far as
+        # the group's box allows), but of at most 4 group_size particles: wider groups of sparse
+        # targets decide per target nearly everywhere (measured: 1% active, 0.6x the cost)
         cap = 0.5 * self.group_size * self.n / max(len(targets), 1)
         cap = max(self.group_size, 1 << int(np.round(np.log2(max(cap, 1.0)))))  # a few sizes
+        cap = min(cap, 4 * self.group_size)
         if cap not in self._gnode:
             self._gnode[cap] = _group_nodes(self.start, self.end, self.child, self.n, cap)
         gstart = _groups(ranks, self._gnode[cap], self.group_size)
@@ -640,7 +744,8 @@ class GravityTree:
             _gravity_pass(gstart, ranks, self.pos, self.mass, self.hs, self.start, self.end,
                           self.child, self.node_lo, self.node_hi, self.node_hmax, self.node_mass,
                           self.node_com, self.node_quad, self.ropen2, quadrupole, float(G),
-                          acc_s, phi_s, rel, tacc, self.node_ml2, self.node_ctr, self.node_half)
+                          acc_s, phi_s, rel, tacc, self.node_ml2, self.node_ctr, self.node_half,
+                          self._relative + 2 if rel else 0, float(split))
         finally:
             numba.set_parallel_chunksize(old)
         acc = np.empty_like(acc_s)
@@ -650,15 +755,14 @@ class GravityTree:
         return acc, phi
 
 
-def accelerations(tree, targets=None, theta=THETA, quadrupole=None, G=1.0, a_old=None,
-                  alpha=ALPHA):
+def accelerations(tree, targets=None, **kwargs):
     """Gravitational accelerations (nt, 3) of ``targets`` (see GravityTree.field)."""
-    return tree.field(targets, theta, quadrupole, G, a_old, alpha)[0]
+    return tree.field(targets, **kwargs)[0]
 
 
-def potential(tree, targets=None, theta=THETA, quadrupole=None, G=1.0, a_old=None, alpha=ALPHA):
+def potential(tree, targets=None, **kwargs):
     """Gravitational potentials (nt,) of ``targets`` (self-interaction excluded)."""
-    return tree.field(targets, theta, quadrupole, G, a_old, alpha)[1]
+    return tree.field(targets, **kwargs)[1]
 
 
 @njit(cache=True, parallel=True)

@@ -9,6 +9,14 @@ the force sums with predicted velocity, energy, density and h.
 The run is cut into synchronisation intervals between consecutive output and diagnostic times.
 Each interval starts from a synchronised state with a full force evaluation, so a run resumed from
 a snapshot repeats exactly what the uninterrupted run does.
+
+TreePM (``pm_mesh`` > 0): the long-range gravity of solver/pm.py is a kick of its own on the
+longest step (the PM step, at whose ends every particle is synchronised), as in GADGET-2
+(Springel 2005, sec. 4): a closing and an opening half kick of every particle at each PM step's
+end, with the mesh field of the positions there, while the short-range tree gravity and the
+SPH forces go through the block steps in between. Velocity predictions inside a PM step miss
+the long-range kick's share of the time elapsed; the long-range field is smooth on the scale
+r_s >> h, so that is a common offset of all neighbours and no velocity difference feels it.
 """
 import time as wallclock
 from pathlib import Path
@@ -17,6 +25,7 @@ import numpy as np
 
 from . import gravity, io
 from .cosmology import Cosmology
+from .pm import MeshGravity
 from .density import LIST_PAD, density_pass
 from .hydro import hydro_force
 from .mhd import RESIST_ARTIFICIAL, RESIST_NONE, RESIST_PHYSICAL, field_gradients, mhd_force
@@ -51,6 +60,9 @@ class Simulation:
         self.gravity = params["gravity"]
         self.cosmo = None if params["z_end"] is None else Cosmology(**params["cosmology"])
         self.gravity_tree = gravity.GravityTree(quadrupole=params["quadrupole"])
+        self.mesh = MeshGravity(params["pm_mesh"], workers=params["threads"]) \
+            if self.gravity and params["pm_mesh"] else None
+        self._mesh_positions = None  # where acc_long and phi_long were computed
         self.steps_since_gravity_build = REBUILD_EVERY
         self.lambda_term = 0.0 if self.cosmo is None else self.cosmo.lambda_term
         self.dt_tick = 0.0
@@ -146,17 +158,41 @@ class Simulation:
             self.gravity_tree.refit(s.pos, s.mass, eps)
         self.steps_since_gravity_build += 1
         theta, alpha, G = self.p["opening_angle"], self.p["opening_alpha"], self.p["G"]
+        split = 0.0 if self.mesh is None else self.mesh.r_s
         a_old = None
         if self.p["opening_criterion"] == "relative":
             a_old = s.acc_grav[targets]
             if not np.all(a_old.any(axis=1)):  # no a_old yet: a geometric pass gives it
-                a_old = self.gravity_tree.field(targets, theta, G=G)[0]
-        acc, phi = self.gravity_tree.field(targets, theta, G=G, a_old=a_old, alpha=alpha)
-        s.acc_grav[targets] = acc
+                a_old = self.gravity_tree.field(targets, theta, G=G, split=split)[0] \
+                    + s.acc_long[targets]
+        acc, phi = self.gravity_tree.field(targets, theta, G=G, a_old=a_old, alpha=alpha,
+                                           split=split)
+        s.acc_grav[targets] = acc + s.acc_long[targets]
         s.acc[targets] += acc
-        s.phi[targets] = phi
+        s.phi[targets] = phi + s.phi_long[targets]
         if self.lambda_term:
             s.acc[targets] += self.lambda_term * s.pos[targets]
+
+    def _mesh_field(self):
+        """The long-range acceleration and potential of every particle (acc_long, phi_long) at
+        the current positions, and with it the split scale of the short-range walk; kept while
+        the positions (in the same order) do not change: the end of one synchronisation
+        interval and the start of the next."""
+        s = self.state
+        if self._mesh_positions is not None and np.array_equal(self._mesh_positions, s.pos):
+            return
+        s.acc_long, s.phi_long = self.mesh.field(s.pos, s.mass, self.p["G"])
+        s.acc_long[s.frozen] = 0.0
+        self._mesh_positions = s.pos.copy()
+
+    def _long_range_kick(self, dt):
+        """Half kick of every (unfrozen) particle by the long-range field: v += acc_long dt/2
+        (KDK: the closing half kick of a PM step and the opening one of the next both use the
+        field at their common end). The predicted velocities get it too: at a PM step's end
+        they are the synchronised ones the forces read."""
+        s = self.state
+        s.vel += 0.5 * dt * s.acc_long
+        s.vel_pred += 0.5 * dt * s.acc_long
 
     def initialise(self):
         """SPH density, h, Omega, div v and div B of the initial conditions, so that the t = 0
@@ -165,6 +201,8 @@ class Simulation:
         1e-3 of the total energy at a density jump). The evolution changes only within the h
         tolerance: each interval starts with this same evaluation."""
         self._synchronise()
+        if self.mesh is not None:
+            self._mesh_field()
         self.forces(0)
         self.n_updates = 0
 
@@ -193,10 +231,16 @@ class Simulation:
             dt_max = min(dt_max, p["max_dlna"] / self.cosmo.hubble(self.redshift()))
         if np.isfinite(dt_max):
             max_ticks = max(np.int64(1), np.int64(min(float(n_ticks), dt_max / dt_tick)))
+        pm_ticks = np.int64(1) << (int(max_ticks).bit_length() - 1)  # the longest step
         self._synchronise()
         slot = np.full(s.n, -1, np.int64)
         ti = np.int64(0)
         while True:
+            pm_step = self.mesh is not None and ti % pm_ticks == 0  # every particle active
+            if pm_step:
+                self._mesh_field()
+                if ti > 0:  # the closing half kick, with the field at the step's end
+                    self._long_range_kick(pm_ticks * dt_tick)
             targets, lists, vsig, lap_u = self.forces(ti)
             dt_old = s.ti_step[targets] * dt_tick
             if ti == n_ticks:
@@ -206,8 +250,8 @@ class Simulation:
                 break
             slot[:] = -1
             slot[targets] = np.arange(targets.shape[0])
-            steps = new_steps(targets, *lists, slot, s.h, vsig, s.acc, self.softening(), s.ti_step,
-                              ti, dt_tick, max_ticks, p["courant"], p["force_factor"],
+            steps = new_steps(targets, *lists, slot, s.h, vsig, s.acc, s.acc_long, self.softening(),
+                              s.ti_step, ti, dt_tick, max_ticks, p["courant"], p["force_factor"],
                               p["eta_grav"] if self.gravity else 0.0)
             if steps.min() < 1:
                 raise RuntimeError(f"timestep underflow at t = {t0 + ti * dt_tick:.6g}: a step is "
@@ -220,6 +264,8 @@ class Simulation:
                             s.alpha_u, s.frozen, s.gamma, p["alpha_av_min"], p["alpha_av_max"],
                             p["conductivity"])
             self._kick(targets, dt_old, dt_new)
+            if pm_step:
+                self._long_range_kick(pm_ticks * dt_tick)
             s.ti_begin[targets] = ti
             s.ti_step[targets] = steps
             s.timebin[targets] = TICK_BITS - np.log2(steps).astype(np.int8)
@@ -269,7 +315,12 @@ class Simulation:
         if self.gravity:
             self.gravity_tree.build(s.pos, s.mass, self.softening())
             self.steps_since_gravity_build = 0
-            phi = self.gravity_tree.field(theta=self.p["opening_angle"], G=self.p["G"])[1]
+            split = 0.0
+            if self.mesh is not None:
+                self._mesh_field()
+                split = self.mesh.r_s
+            phi = self.gravity_tree.field(theta=self.p["opening_angle"], G=self.p["G"],
+                                          split=split)[1] + s.phi_long
             e["potential_energy"] = 0.5 * np.sum(s.mass * phi)
             if self.lambda_term:  # the potential of the repulsion -Omega_L H0^2 r^2 / 2
                 e["potential_energy"] -= 0.5 * self.lambda_term * np.sum(
@@ -288,16 +339,27 @@ class Simulation:
 
 def sync_times(p):
     """Output times and the diagnostic times, sorted, ending at t_end: n_diagnostics intervals
-    evenly in time (idealised runs) or in ln a (cosmological runs, so that early times, when
-    everything changes fastest, are sampled as densely as late ones)."""
+    evenly in time (idealised runs) or about evenly in ln a (cosmological runs, so that early
+    times, when everything changes fastest, are sampled as densely as late ones).
+
+    A cosmological interval is cut into a power of two of equal longest steps, each at most
+    max_dlna / H at its start (advance_to): an interval of 4.1 such steps would get 8 of half
+    the length. So a diagnostic interval is 2^k of them exactly, with 2^k the power of two
+    nearest below ln(a_end/a_start) / (n_diagnostics max_dlna): at least n_diagnostics rows,
+    and the steps max_dlna long wherever no output splits an interval."""
     t0, t_end = p["t_start"], p["t_end"]
     if p["z_end"] is None:
         diag = np.linspace(t0, t_end, p["n_diagnostics"] + 1)[1:]
     else:
         cosmo = Cosmology(**p["cosmology"])
-        z = np.expm1(np.linspace(np.log1p(p["z_start"]), np.log1p(p["z_end"]),
-                                 p["n_diagnostics"] + 1)[1:])
-        diag = np.array([cosmo.time(x) for x in z])
+        span = np.log1p(p["z_start"]) - np.log1p(p["z_end"])
+        steps = 2.0 ** max(0, int(np.floor(np.log2(span / (p["n_diagnostics"] * p["max_dlna"])))))
+        diag = []
+        t = t0
+        while t < t_end:
+            t += steps * p["max_dlna"] / cosmo.hubble(cosmo.redshift(t)) * (1.0 - 1e-9)
+            diag.append(min(t, t_end))
+        diag = np.array(diag)
     exact = set(p["output_times"]) | {t_end}
     near = lambda t: any(abs(t - e) <= 1e-9 * abs(t_end) for e in exact)
     return sorted(t for t in exact | {float(t) for t in diag if not near(t)} if t > t0)

@@ -14,7 +14,8 @@ import numpy as np
 FIELDS = {  # name: components (0 = scalar); the evolved and derived per-particle arrays
     "pos": 3, "vel": 3, "vel_pred": 3, "acc": 3,
     "mass": 0, "u": 0, "u_pred": 0, "dudt": 0,
-    "soft": 0, "phi": 0, "acc_grav": 3,  # self-gravity: softening, potential, tree acceleration
+    "soft": 0, "phi": 0, "acc_grav": 3,  # self-gravity: softening, potential, its acceleration
+    "acc_long": 3, "phi_long": 0,  # TreePM: the long-range part of the current PM step
     "h": 0, "rho": 0, "omega": 0, "divv": 0,
     "alpha": 0, "alpha_u": 0,
     "B": 3, "B_pred": 3, "dBdt": 3, "psi": 0, "psi_pred": 0, "dpsidt": 0,  # MHD (zero in hydro)

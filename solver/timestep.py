@@ -27,9 +27,10 @@ def _floor_pow2(x):
 
 
 @njit(cache=True, parallel=True)
-def new_steps(targets, offsets, counts, nbrs, slot, h, vsig, acc, soft, ti_step, ti_now, dt_tick,
-              max_ticks, courant, force_c, eta_grav):
-    """New steps (ticks) of the active particles; slot[j] = index of j in targets or -1.
+def new_steps(targets, offsets, counts, nbrs, slot, h, vsig, acc, acc_long, soft, ti_step, ti_now,
+              dt_tick, max_ticks, courant, force_c, eta_grav):
+    """New steps (ticks) of the active particles; slot[j] = index of j in targets or -1; |a| is
+    that of acc + acc_long (TreePM's long-range part, zero without it).
 
     Returns 0 for a particle whose step would be shorter than one tick."""
     nt = targets.shape[0]
@@ -37,7 +38,8 @@ def new_steps(targets, offsets, counts, nbrs, slot, h, vsig, acc, soft, ti_step,
     for t in prange(nt):
         i = targets[t]
         dt = courant * h[i] / vsig[i] if vsig[i] > 0.0 else np.inf
-        a = np.sqrt(acc[i, 0] ** 2 + acc[i, 1] ** 2 + acc[i, 2] ** 2)
+        a = np.sqrt((acc[i, 0] + acc_long[i, 0]) ** 2 + (acc[i, 1] + acc_long[i, 1]) ** 2
+                    + (acc[i, 2] + acc_long[i, 2]) ** 2)
         if a > 0.0 and h[i] > 0.0:
             dt = min(dt, force_c * np.sqrt(h[i] / a))
         if a > 0.0 and eta_grav > 0.0:

@@ -267,12 +267,14 @@ class Tree:
 
 @njit(cache=True, parallel=True)
 def multipoles(pos, mass, start, end, child, node_mass, node_com, node_quad, quadrupole):
-    """Mass, centre of mass and (if ``quadrupole``) the traceless quadrupole of every node,
-    leaves first then bottom-up (the gravity counterpart of ``refit``; same nodes, same order).
+    """Mass, centre of mass and (if ``quadrupole``) the second moments of every node, leaves
+    first then bottom-up (the gravity counterpart of ``refit``; same nodes, same order).
 
-    node_quad[nd] = sum_j m_j (3 s_k s_l - |s|^2 delta_kl) about the node's centre of mass, stored
-    as (xx, yy, zz, xy, xz, yz); children are shifted to the parent's centre by the parallel-axis
-    term m (3 d_k d_l - |d|^2 delta_kl). Massless nodes get their first particle as centre.
+    node_quad[nd, :6] = sum_j m_j (3 s_k s_l - |s|^2 delta_kl) about the node's centre of mass,
+    the traceless quadrupole as (xx, yy, zz, xy, xz, yz), and node_quad[nd, 6] = sum_j m_j |s|^2,
+    its trace (which a Newtonian field does not feel, a split kernel does); children are shifted
+    to the parent's centre by the parallel-axis terms m (3 d_k d_l - |d|^2 delta_kl) and m |d|^2.
+    Massless nodes get their first particle as centre.
     """
     nn = start.shape[0]
     for nd in prange(nn):
@@ -299,7 +301,7 @@ def multipoles(pos, mass, start, end, child, node_mass, node_com, node_quad, qua
             node_com[nd, 1] = cy
             node_com[nd, 2] = cz
             if quadrupole:
-                q = np.zeros(6)
+                q = np.zeros(7)
                 for i in range(start[nd], end[nd]):
                     _add_quad(q, mass[i], pos[i, 0] - cx, pos[i, 1] - cy, pos[i, 2] - cz)
                 node_quad[nd, :] = q
@@ -315,7 +317,7 @@ def multipoles(pos, mass, start, end, child, node_mass, node_com, node_quad, qua
                 else:
                     node_com[nd, k] = node_com[c, k]
             if quadrupole:
-                for k in range(6):
+                for k in range(7):
                     node_quad[nd, k] = node_quad[c, k] + node_quad[c + 1, k]
                 for cc in (c, c + 1):
                     _add_quad(node_quad[nd], node_mass[cc], node_com[cc, 0] - node_com[nd, 0],
@@ -331,3 +333,4 @@ def _add_quad(q, m, dx, dy, dz):
     q[3] += m * 3.0 * dx * dy
     q[4] += m * 3.0 * dx * dz
     q[5] += m * 3.0 * dy * dz
+    q[6] += m * r2

@@ -1,6 +1,6 @@
 """Tree gravity (solver/gravity.py): the softened kernel against the field of the M4 density, the
 tree against direct summation on a clustered two-species distribution, exactness for active
-subsets, the relative opening criterion (clustered and homogeneous), refit after motion,
+subsets (also of the short-range split), the relative opening criterion, refit after motion,
 potential energies of uniform and Plummer spheres, momentum, and the
 gravitational timestep. G = 1 throughout."""
 import numpy as np
@@ -142,18 +142,26 @@ def test_active_subset_is_exact(clustered):
     single = GravityTree(group_size=1)  # one walk per target: the same numbers again
     single.build(pos, mass, eps)
     np.testing.assert_array_equal(single.field(subset)[0], acc_s)
+    for kw in ({"split": 0.5}, {"split": 0.5, "a_old": acc}):  # TreePM's short-range walk
+        acc, phi = tree.field(**kw)
+        kw_s = {**kw, "a_old": kw["a_old"][subset]} if "a_old" in kw else kw
+        acc_s, phi_s = tree.field(subset, **kw_s)
+        np.testing.assert_array_equal(acc_s, acc[subset])
+        np.testing.assert_array_equal(phi_s, phi[subset])
 
 
 def test_relative_criterion_clustered(clustered):
-    """GADGET-2's relative criterion (a_old from a first geometric pass, as in a run's first step):
-    rms error below 0.5% at the default alpha and falling monotonically with alpha; per-target
-    criteria keep an active subset bit for bit equal to the full evaluation (a target's walk
-    depends only on its own a_old)."""
+    """The relative criterion G M l^3 / r^5 <= alpha |a_old| (a_old from a first geometric pass,
+    as in a run's first step): rms error below 1e-3 at the default alpha (measured 6.5e-4) and
+    falling monotonically with alpha; per-target criteria keep an active subset bit for bit
+    equal to the full evaluation (a target's walk depends only on its own a_old). The
+    homogeneous matter it cannot make unbiased alone is test_treepm.py's."""
     pos, mass, eps, ref, ref_phi, tree = clustered
     a_old = tree.field(theta=THETA)[0]
+    alphas = (0.03, 0.01, 0.003, ALPHA, 3e-4)
     errors = np.array([np.sqrt(np.mean(rel_err(tree.field(a_old=a_old, alpha=alpha)[0], ref) ** 2))
-                       for alpha in (0.02, 0.005, 0.001, ALPHA)])
-    assert errors[-1] < 5e-3
+                       for alpha in alphas])
+    assert errors[alphas.index(ALPHA)] < 1e-3
     assert np.all(np.diff(errors) < 0), errors
     acc, phi = tree.field(a_old=a_old)
     subset = np.random.default_rng(6).choice(len(pos), len(pos) // 10, replace=False)
@@ -161,35 +169,6 @@ def test_relative_criterion_clustered(clustered):
     np.testing.assert_array_equal(acc_s, acc[subset])
     np.testing.assert_array_equal(phi_s, phi[subset])
     np.testing.assert_array_equal(tree.field(a_old=np.linalg.norm(a_old, axis=1))[0], acc)
-
-
-def test_relative_criterion_homogeneous_sphere():
-    """The cosmological initial conditions (an expanding uniform sphere, zeldovich setup, 16^3
-    grid, 2176 particles): there the radial force of the inner half is the small residue of
-    cancelling shells, and the geometric criterion at theta 0.7 biases it by -1% (mean of
-    (a_tree - a_direct).r / a_direct.r), a bias the linear growth factor amplifies x47 from z = 60
-    to 0, so that the inner region outruns a(t) by 7.8%. Scaling that, a bias below 1e-4 keeps
-    the excess expansion below ~0.08%, the level of direct summation's own -0.07%. The relative
-    criterion at the default alpha (a_old from a theta-0.7 pass) gets -7e-5 (N = 17256: -7e-5
-    too); the geometric one must show the bias (> 5e-3), or the test would not test."""
-    from solver.setups import resolve
-    from solver.units import COSMO
-    params, model = resolve({"setup": "zeldovich", "resolution": 16, "gas": False,
-                             "softening_fraction": 0.6})
-    st = model.make_state(params)
-    pos, mass, eps = st.pos, st.mass, st.soft / 61
-    r = np.linalg.norm(pos, axis=1)
-    inner = r < 0.5 * r.max()
-    ref, _ = direct_summation(pos, mass, eps, G=COSMO.G)
-    tree = GravityTree()
-    tree.build(pos, mass, eps)
-
-    def bias(acc):
-        return (np.sum((acc - ref) * pos, axis=1) / np.sum(ref * pos, axis=1))[inner].mean()
-
-    a_old = tree.field(theta=THETA, G=COSMO.G)[0]
-    assert bias(a_old) < -5e-3
-    assert abs(bias(tree.field(G=COSMO.G, a_old=a_old)[0])) < 1e-4
 
 
 def test_momentum(clustered):

@@ -56,11 +56,11 @@ zoom:
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11}
   job: {threads: 1, resources: {mem_mb: 2000, runtime: 5}}
   parent:
-    params: {opening_criterion: geometric, max_dlna: 0.05, eta_grav: 0.1}
+    params: {max_dlna: 0.05, eta_grav: 0.1}
     threads: 1
     resources: {mem_mb: 1000, runtime: 10}
   check:
-    params: {opening_criterion: geometric, max_dlna: 0.05, eta_grav: 0.1}
+    params: {max_dlna: 0.05, eta_grav: 0.1}
     threads: 1
     resources: {mem_mb: 1000, runtime: 10}
 
@@ -70,7 +70,7 @@ zoom:
 cosmo:
   z_outputs: 3.0
   n_outputs: 8
-  params: {opening_criterion: geometric, max_dlna: 0.05, eta_grav: 0.1}
+  params: {max_dlna: 0.05, eta_grav: 0.1}
   resolutions:
     standard: {threads: 1, resources: {mem_mb: 1000, runtime: 20}}
     high: {threads: 1, resources: {mem_mb: 1000, runtime: 30}}

@@ -59,11 +59,11 @@ zoom:
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11}
   job: {threads: 2, resources: {mem_mb: 4000, runtime: 20}}
   parent:
-    params: {opening_criterion: geometric}
+    params: {}
     threads: 2
     resources: {mem_mb: 2000, runtime: 30}
   check:
-    params: {opening_criterion: geometric}
+    params: {}
     threads: 2
     resources: {mem_mb: 4000, runtime: 240}
 
@@ -75,7 +75,7 @@ zoom:
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
-  params: {opening_criterion: geometric}
+  params: {}
   resolutions:
     standard: {threads: 2, resources: {mem_mb: 4000, runtime: 600}}
     high: {threads: 2, resources: {mem_mb: 2000, runtime: 480}}

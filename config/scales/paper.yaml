@@ -57,11 +57,11 @@ zoom:
         softening_fraction: 0.0229, B_comoving_gauss: 1.0e-11}
   job: {threads: 8, resources: {mem_mb: 64000, runtime: 240}}
   parent:
-    params: {}
+    params: {pm_mesh: 256}
     threads: 32
     resources: {mem_mb: 32000, runtime: 2880}
   check:
-    params: {}
+    params: {pm_mesh: 256}
     threads: 32
     resources: {mem_mb: 64000, runtime: 2880}
 
@@ -69,7 +69,7 @@ zoom:
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
-  params: {}
+  params: {pm_mesh: 256}
   resolutions:
     standard: {threads: 32, resources: {mem_mb: 32000, runtime: 4320}}
     high: {threads: 64, resources: {mem_mb: 128000, runtime: 10080}}

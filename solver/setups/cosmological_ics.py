@@ -19,7 +19,7 @@ KEYS = {
 # the paper's constant resistivity (sec. 4, scheme `constant` only), physical
 ETA_CONSTANT = 6.4e27 * u.cm ** 2 / u.s
 DEFAULTS = {"dimension": 3, "gravity": True, "G": COSMO.G, "z_start": 60.0, "z_end": 0.0,
-            "opening_criterion": "relative", "scheme": "hydro", "n_diagnostics": 100,
+            "pm_mesh": 64, "scheme": "hydro", "n_diagnostics": 100,
             "eta": COSMO.to_code(ETA_CONSTANT)}
 
 

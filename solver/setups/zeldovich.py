@@ -36,8 +36,7 @@ KEYS = {
                               number(0, lo_open=True)),
 }
 DEFAULTS = {"dimension": 3, "gravity": True, "G": COSMO.G, "z_start": 60.0, "z_end": 0.0,
-            "opening_criterion": "relative",
-            "resolution": 16, "scheme": "hydro", "n_diagnostics": 100}
+            "pm_mesh": 64, "resolution": 16, "scheme": "hydro", "n_diagnostics": 100}
 
 
 def comoving_lattice(p):
