@@ -14,6 +14,7 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 
 
+coerce_numbers(config)  # sigma: 1e-6 is a number (YAML 1.1 reads it as a string)
 with config_errors("config"):
     validate(config, "workflow/schemas/config.schema.yaml")
 scale_config(config["scale"])  # load and check config/scales/{scale}.yaml before any job

@@ -44,11 +44,14 @@ def main(argv=None):
     d.add_argument("setup")
     d.set_defaults(func=_defaults)
     args = parser.parse_args(argv)
+    from .integrate import RunError
     from .params import ParamError
     try:
         args.func(args)
     except ParamError as e:
         parser.exit(2, f"error: {e}\n")
+    except (RunError, OSError) as e:  # what failed and where, without a traceback
+        parser.exit(1, f"error: {e}\n")
 
 
 if __name__ == "__main__":

@@ -36,6 +36,14 @@ from .tree import Tree
 from .units import COSMO
 
 REBUILD_EVERY = 8  # Morton re-sort at least every so many steps (a refit in between)
+PROGRESS_SECONDS = 30.0  # wall time between progress lines
+FINITE_FIELDS = ("vel", "u", "B", "psi", "h", "rho", "pos")  # after every step, causes first
+
+
+class RunError(RuntimeError):
+    """A run cannot go on (a non-finite state, a step below the timeline's resolution, bad
+    initial conditions): the message says what, where and when; the CLI prints it without a
+    traceback."""
 
 
 class Simulation:
@@ -72,6 +80,8 @@ class Simulation:
         self.n_steps = 0
         self.n_updates = 0
         self.n_updates_reported = 0
+        self.n_evaluations = 0  # force evaluations (steps, and the closing one of each interval)
+        self.progress = None  # a Progress, set by run()
 
     # -- forces -----------------------------------------------------------------------------
     def _sort_or_refit(self, fraction_active):
@@ -115,6 +125,7 @@ class Simulation:
         lists = (np.concatenate([offsets, np.zeros(n_dm, np.int64)]),
                  np.concatenate([counts, np.zeros(n_dm, np.int64)]), nbrs)
         self.n_updates += targets.shape[0]
+        self.n_evaluations += 1
         return targets, lists, vsig, lap_u
 
     def _sph_forces(self, targets, vsig, lap_u):
@@ -254,8 +265,7 @@ class Simulation:
                               s.ti_step, ti, dt_tick, max_ticks, p["courant"], p["force_factor"],
                               p["eta_grav"] if self.gravity else 0.0)
             if steps.min() < 1:
-                raise RuntimeError(f"timestep underflow at t = {t0 + ti * dt_tick:.6g}: a step is "
-                                   f"shorter than 2^-{TICK_BITS} of the output interval")
+                self._underflow(targets, steps, lists, slot, vsig, t0 + ti * dt_tick, dt_tick)
             wake_neighbours(targets, *lists, slot, steps, ti, s.ti_begin, s.ti_step, s.vel, s.u,
                             s.B, s.psi, s.acc, s.dudt, s.dBdt, s.dpsidt, dt_tick)
             dt_new = steps * dt_tick
@@ -275,10 +285,60 @@ class Simulation:
                   s.rho, s.h, s.divv, s.ti_begin, s.ti_step, s.frozen, s.box.ndim)
             ti = ti_next
             self.n_steps += 1
+            self._check_finite(targets, t0 + ti * dt_tick)
+            if self.progress is not None:
+                self.progress.step()
             if self.n_steps > p["max_steps"]:
-                raise RuntimeError(f"max_steps = {p['max_steps']} exceeded at t = {t0 + ti * dt_tick}")
+                raise RunError(f"max_steps = {p['max_steps']} exceeded at "
+                               f"{self.when(t0 + ti * dt_tick)}")
         s.box.wrap(s.pos)
         s.time = t1
+
+    def when(self, t):
+        """'t = ...' or, in cosmological runs, 'z = ...' at time t."""
+        return f"t = {t:.6g}" if self.cosmo is None else f"z = {self.cosmo.redshift(t):.4g}"
+
+    def _check_finite(self, targets, t):
+        """Stop at once if the step left a non-finite value: positions (all particles drift),
+        or the evolved and derived fields of the particles just updated (gas fields of gas)."""
+        s = self.state
+        for name in FINITE_FIELDS:
+            idx = slice(None) if name == "pos" else targets if name == "vel" else \
+                targets[targets < s.n_gas]
+            bad = ~np.isfinite(s.arrays[name][idx])
+            if bad.any():
+                i = np.arange(s.n)[idx][np.flatnonzero(bad.reshape(bad.shape[0], -1).any(1))[0]]
+                raise RunError(f"non-finite {name} ({s.arrays[name][i]}) of particle ID "
+                               f"{s.ids[i]} at position {s.pos[i]} in step {self.n_steps} at "
+                               f"{self.when(t)}; the run stops, its last snapshot is the last "
+                               "good state")
+
+    def _underflow(self, targets, steps, lists, slot, vsig, t, dt_tick):
+        """The RunError of a step shorter than one tick of the timeline, naming the particles
+        and the criterion that set their steps (timestep.py's, with the same constants)."""
+        s = self.state
+        p = self.p
+        offsets, counts, nbrs = lists
+        a = np.linalg.norm(s.acc + s.acc_long, axis=1)
+        eps = self.softening()
+        lines = []
+        for k in np.flatnonzero(steps < 1)[:5]:
+            i = targets[k]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                crit = {"Courant": p["courant"] * s.h[i] / vsig[i],
+                        "force": p["force_factor"] * np.sqrt(s.h[i] / a[i]),
+                        "gravity": np.sqrt(2 * p["eta_grav"] * eps[i] / a[i])
+                        if self.gravity else np.inf}
+            js = nbrs[offsets[k]:offsets[k] + counts[k]]
+            own = min(v for v in crit.values() if np.isfinite(v) and v > 0) \
+                if any(np.isfinite(v) and v > 0 for v in crit.values()) else np.inf
+            if len(js) and own >= dt_tick:
+                crit = {"limiter (neighbour's step x 4)": own}
+            name = min(crit, key=lambda c: crit[c] if np.isfinite(crit[c]) else np.inf)
+            lines.append(f"particle ID {s.ids[i]} at {s.pos[i]}: {name} step {crit[name]:.3g}")
+        raise RunError(f"timestep underflow in step {self.n_steps} at {self.when(t)}: "
+                       f"{int((steps < 1).sum())} particle(s) need a step shorter than "
+                       f"2^-{TICK_BITS} of the interval ({dt_tick:.3g}); " + "; ".join(lines))
 
     def write(self, path):
         """A snapshot of the synchronised state (cosmological runs: with the redshift, the
@@ -365,6 +425,87 @@ def sync_times(p):
     return sorted(t for t in exact | {float(t) for t in diag if not near(t)} if t > t0)
 
 
+class Progress:
+    """Where a run stands, printed at most every PROGRESS_SECONDS of wall time: the redshift (or
+    time), the fraction of the run done (in ln a, or t), the wall time so far and an estimate of
+    what is left (from the rate since the run or its resume began), microseconds of wall time per
+    particle update and the active fraction (updates per step over the particle number), both
+    since the last line. ``figures`` gives the same numbers for a diagnostics row."""
+
+    def __init__(self, sim, t_end, wall_before, log):
+        self.sim = sim
+        self.log = log
+        self.x0 = self._x(sim.state.time)
+        self.x_end = self._x(t_end)
+        self.start = wallclock.time()
+        self.wall_before = wall_before  # wall seconds of the run before this process
+        self.first = self.last = (self.start, sim.n_updates, sim.n_evaluations)
+        self.printed = -np.inf
+
+    def _x(self, t):
+        return t if self.sim.cosmo is None else -np.log1p(self.sim.cosmo.redshift(t))
+
+    def figures(self, since=None):
+        """(fraction done, wall so far, wall left, us per update, active fraction) now;
+        ``since`` = (wall, n_updates, n_evaluations) of the rates' start (default: the last
+        line)."""
+        sim = self.sim
+        now = wallclock.time()
+        w, n_upd, n_eval = self.last if since is None else since
+        frac = (self._x(sim.state.time) - self.x0) / (self.x_end - self.x0) \
+            if self.x_end > self.x0 else 1.0
+        done = (self._x(sim.state.time) - self._x_first()) / (self.x_end - self._x_first())
+        wall = self.wall_before + now - self.start
+        left = (now - self.start) * (1.0 - frac) / frac if frac > 0 else np.nan
+        upd = sim.n_updates - n_upd
+        us = 1e6 * (now - w) / upd if upd else np.nan
+        evaluations = sim.n_evaluations - n_eval
+        active = upd / (evaluations * sim.state.n) if evaluations else np.nan
+        return done, wall, left, us, active
+
+    def _x_first(self):
+        return self._x(self.sim.p["t_start"])
+
+    def step(self, force=False, whole=False):
+        """Print a line if PROGRESS_SECONDS have passed since the last (or if ``force``; with
+        ``whole``, the rates of the whole run in this process, for its last line)."""
+        now = wallclock.time()
+        if not force and now - self.printed < PROGRESS_SECONDS:
+            return
+        done, wall, left, us, active = self.figures(self.first if whole else None)
+        rates = "" if not np.isfinite(us) else \
+            f"  {us:.3g} us/update  active {100 * active:.3g}%"
+        self.log(f"{self.sim.when(self.sim.state.time)}  {100 * done:5.1f}% done  "
+                 f"wall {_hms(wall)}  left ~{_hms(left)}{rates}")
+        self.printed = now
+        self.last = (now, self.sim.n_updates, self.sim.n_evaluations)
+
+
+def _hms(seconds):
+    if not np.isfinite(seconds):
+        return "?"
+    m, sec = divmod(int(round(seconds)), 60)
+    return f"{m // 60}:{m % 60:02d}:{sec:02d}"
+
+
+def check_initial_state(state, source):
+    """Refuse initial conditions with a non-finite value or a non-positive mass, naming the
+    snapshot dataset (contracts.md's names) and where they came from."""
+    for part, datasets, idx in (("PartType0", io.GAS_DATASETS | io.MHD_DATASETS,
+                                 slice(0, state.n_gas)),
+                                ("PartType1", io.DM_DATASETS, slice(state.n_gas, state.n))):
+        for name, (key, _) in datasets.items():
+            values = state.arrays[key][idx]
+            if values.dtype.kind == "f" and not np.isfinite(values).all():
+                raise RunError(f"initial conditions {source}: {part}/{name} holds non-finite "
+                               f"values ({int((~np.isfinite(values)).sum())} of them)")
+        masses = state.mass[idx]
+        if len(masses) and masses.min() <= 0.0:
+            raise RunError(f"initial conditions {source}: {part}/Masses holds "
+                           f"{int((masses <= 0).sum())} non-positive masses (smallest "
+                           f"{masses.min():.3g}); masses must be > 0")
+
+
 def _latest_checkpoint(out):
     candidates = sorted(out.glob("snapshots/snap_*.h5")) + [out / "checkpoint.h5"]
     best, best_t = None, -np.inf
@@ -393,12 +534,13 @@ def run(params, out_dir, make_state, log=print):
         a, b = io.comparable(stored), io.comparable(params)
         if a != b:
             differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
-            raise RuntimeError(f"{out} holds a run with other parameters ({', '.join(differ)} "
+            raise RunError(f"{out} holds a run with other parameters ({', '.join(differ)} "
                                f"differ, from {ckpt}); remove it or choose another --out")
         rows = io.read_rows(diag_path, until=state.time)
         log(f"resuming from {ckpt} at t = {state.time:.6g}")
     else:
         state = make_state(params)
+        check_initial_state(state, params.get("ics_file", f"of setup {params['setup']}"))
         state.time = params["t_start"]
         rows = []
     sim = Simulation(state, params)
@@ -412,14 +554,20 @@ def run(params, out_dir, make_state, log=print):
     if state.time == params["t_start"] and state.time in outputs:
         sim.write(out / "snapshots" / "snap_0000.h5")
     last_ckpt = wallclock.time()
-    wall0 = wallclock.time() - rows[-1]["wall_seconds"]  # a resumed run counts on
+    sim.progress = Progress(sim, params["t_end"], rows[-1]["wall_seconds"], log)
+    sim.progress.step(force=True)
     for t1 in sync_times(params):
         if t1 <= state.time * (1 + 1e-12):
             continue
+        interval = (wallclock.time(), sim.n_updates, sim.n_evaluations)
         sim.advance_to(t1)
         row = sim.diagnostics()
         sim.n_updates_reported = sim.n_updates
-        row["wall_seconds"] = wallclock.time() - wall0
+        done, wall, left, us, active = sim.progress.figures(since=interval)
+        if sim.cosmo is not None:
+            row["redshift"] = sim.redshift()
+        row.update({"fraction_done": done, "wall_seconds": wall, "wall_left_seconds": left,
+                    "us_per_update": us, "active_fraction": active})
         rows.append(row)
         io.write_table(diag_path, rows)
         if t1 in outputs:
@@ -427,8 +575,8 @@ def run(params, out_dir, make_state, log=print):
         elif wallclock.time() - last_ckpt > params["checkpoint_seconds"]:
             sim.write(out / "checkpoint.h5")
             last_ckpt = wallclock.time()
-        log(f"t = {state.time:.6g}  steps = {sim.n_steps}  updates = {sim.n_updates}  "
-            f"E = {row['total_energy']:.10g}")
+        sim.progress.step()
+    sim.progress.step(force=True, whole=True)
     sim.write(out / "final.h5")
     (out / "checkpoint.h5").unlink(missing_ok=True)
     return state

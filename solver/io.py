@@ -42,13 +42,18 @@ MHD_DATASETS = {"MagneticField": ("B", "f8"), "DivB": ("divB", "f8"), "Psi": ("p
 
 @contextlib.contextmanager
 def atomic_path(path):
-    """Yield a temporary path beside ``path``; rename it to ``path`` only if the block succeeds."""
+    """Yield a temporary path beside ``path``; rename it to ``path`` only if the block succeeds.
+    A failed write (a full disk, say) leaves ``path`` as it was, removes the temporary file and
+    raises an OSError that names the file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     try:
         yield tmp
         os.replace(tmp, path)
+    except OSError as e:
+        raise OSError(e.errno, f"writing {path} failed ({e.strerror or e}); the files written "
+                      "before it are kept") from e
     finally:
         if tmp.exists():
             tmp.unlink()

@@ -3,6 +3,7 @@
 Every key has a default (the setup's standard value) except ``setup``. Unknown keys, wrong types
 and out-of-range values raise ``ParamError`` naming the key, the value and what is allowed.
 """
+import re
 from typing import Any, Callable, NamedTuple
 
 import yaml
@@ -175,9 +176,30 @@ def settable(p):
     return {k: v for k, v in p.items() if k not in derived}
 
 
+# a number as YAML 1.2 and Python's float() write it: 1e-6, 1.0e8, 5E+2, .5, -2.5e-3 (YAML 1.1,
+# which PyYAML's safe_load follows, wants a dot and a signed exponent, so `1e-6` and `1.0e8` came
+# out as strings); .inf, -.inf and .nan as YAML writes them (a bare inf or nan stays a string)
+NUMBER = re.compile(r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)")
+
+
+class NumberLoader(yaml.SafeLoader):
+    """yaml.SafeLoader reading every plain NUMBER scalar as a number: the YAML 1.1 ints (2, -1)
+    stay ints, the rest (1e-6, 1.0e8, 5E+2) are floats; quoted scalars stay strings."""
+
+
+NumberLoader.add_implicit_resolver("tag:yaml.org,2002:float",
+                                   re.compile(f"^(?:{NUMBER.pattern})$"), list("-+.0123456789"))
+
+
+def load_yaml(text_or_stream):
+    """yaml.safe_load with NumberLoader: parameter and scale files, path levels key~value."""
+    return yaml.load(text_or_stream, Loader=NumberLoader)
+
+
 def load(path):
     with open(path) as f:
-        user = yaml.safe_load(f) or {}
+        user = load_yaml(f) or {}
     if not isinstance(user, dict):
         raise ParamError(f"{path}: a parameter file is a mapping of keys to values")
     return user

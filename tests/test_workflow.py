@@ -271,3 +271,31 @@ def test_bad_config_fails_before_any_job(tmp_path, setting, key):
     assert run.returncode != 0
     assert f"key '{key}'" in out, out
     assert "Building DAG" not in out and not (work / "results").exists()
+
+
+def test_numbers_without_a_dot_or_a_signed_exponent(tmp_path):
+    """`1e-6`, `2e-1` (YAML 1.1 strings) are numbers in config/config.yaml, in a scale file (a
+    run's params and a schema-checked key), nested in --config and in a path level key~value:
+    the parameter files written (rule run_params only, no simulation) hold floats."""
+    from solver.params import load
+    from solver.setups import resolve
+
+    work = workflow_copy(tmp_path)
+    cfg = work / "config/config.yaml"
+    cfg.write_text(cfg.read_text().replace("\nsigma: 1.0\n", "\nsigma: 1e-6\n"))
+    ci = work / "config/scales/ci.yaml"
+    text = ci.read_text().replace("B_comoving_gauss: 1.0e-11", "B_comoving_gauss: 1e-11")
+    sod = "params: {resolution: 200, t_end: 0.2,"
+    ci.write_text(text.replace(sod, sod.replace("0.2,", "2e-1, h_tolerance: 1e-6,")))
+    assert "1e-6" in cfg.read_text() and "h_tolerance: 1e-6" in ci.read_text()
+    run = "results/ci/idealized/{}/params.yaml"
+    targets = {"sod/hydro": ("h_tolerance", 1e-6), "orszag_tang/cleaned": ("sigma", 1e-6),
+               "orszag_tang/cleaned/sigma~2E-1": ("sigma", 0.2)}
+    out = snakemake(work, *[run.format(t) for t in targets], "--cores", "1", "--config",
+                    "scale=ci", "sweep={sigma: [1e-6, 5E-1]}")
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    for target, (key, value) in targets.items():
+        p = load(work / run.format(target))
+        assert isinstance(p[key], float) and p[key] == value, (target, p[key])
+        resolve(p)
+    assert load(work / run.format("sod/hydro"))["t_end"] == 0.2

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import jsonschema
 import numpy as np
-import yaml
 from snakemake.exceptions import WorkflowError
 
 from solver import __version__ as SOLVER_VERSION
 from solver.ics.build import check as zoom_check
+from solver.params import NUMBER, load_yaml
 
 SCALE_SCHEMA = str(Path(workflow.basedir) / "workflow/schemas/scale.schema.yaml")
 # one run folder: the contract path, plus Paramspace-style levels key~value beneath the scheme
@@ -74,6 +74,21 @@ def config_errors(source):
         raise WorkflowError(f"{source}:{where} {err.message}") from None
 
 
+def coerce_numbers(value):
+    """Read the strings in ``value`` (a config: dicts, lists, scalars) that are numbers
+    (solver.params.NUMBER: '1e-6', '1.0e8', '2') as numbers, in place; other strings (scale
+    and scheme names, paths) stay. Snakemake reads config/config.yaml as YAML 1.1 (`sigma: 1e-6`
+    is the string '1e-6') and the values nested in --config as strings (sweep={sigma: [0.5]})."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            value[k] = coerce_numbers(v)
+    elif isinstance(value, list):
+        value[:] = [coerce_numbers(v) for v in value]
+    elif isinstance(value, str) and NUMBER.fullmatch(value):
+        return int(value) if value.lstrip("+-").isdigit() else load_yaml(value)
+    return value
+
+
 @functools.cache
 def scale_config(scale):
     """The validated scale file of ``scale``."""
@@ -81,7 +96,7 @@ def scale_config(scale):
     if not path.exists():
         raise ValueError(f"config key 'scale' = {scale!r}: no file {path}; "
                          "allowed values: ci, laptop, paper")
-    cfg = yaml.safe_load(path.read_text())
+    cfg = load_yaml(path.read_text())
     with config_errors(path):
         validate(cfg, SCALE_SCHEMA)
     if "zoom" in cfg:
@@ -109,7 +124,7 @@ def run_entry(wc):
         sub = base.get("levels", {}).get(level)
         if sub is None:
             key, value = level.split("~", 1)
-            params[key] = yaml.safe_load(value)
+            params[key] = load_yaml(value)
         else:
             params.update(sub.get("params", {}))
             threads = sub.get("threads", threads)
@@ -194,7 +209,7 @@ def cosmo_entry(wc):
               "sigma": config["sigma"], **cosmo["params"], **res.get("params", {})}
     for level in filter(None, wc.variant.split("/")):
         key, value = level.split("~", 1)
-        params[key] = yaml.safe_load(value)
+        params[key] = load_yaml(value)
     return {"params": params, "threads": res["threads"], "resources": res["resources"],
             "analysis": cosmo["analysis"], "slices": cosmo["slices"],
             "emission": cosmo["emission"]}
