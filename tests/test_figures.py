@@ -3,16 +3,55 @@ import h5py
 import numpy as np
 import pandas as pd
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from solver.analysis.mhd_tests import write_maps
 from solver.figures import (fig01_orszag_tang, fig02_orszag_tang_divb, fig03_blast,
-                            fig04_blast_divb, figA1_shocktube_1b, validation_sedov,
-                            validation_sod)
+                            fig04_blast_divb, figA1_shocktube_1b, sweep_sigma,
+                            validation_gravity, validation_sedov, validation_sod)
 
 
 def write(path, **columns):
     pd.DataFrame(columns).to_csv(path, index=False)
     return path
+
+
+def axis_texts(fig):
+    """The axis labels, titles and drawn tick labels (major and minor) of every axes of
+    ``fig``, colour bars and secondary axes included."""
+    texts = []
+    for ax in fig.axes + [c for a in fig.axes for c in a.child_axes]:
+        texts += [ax.title, ax.xaxis.label, ax.yaxis.label]
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            ticks = axis.get_major_ticks() + axis.get_minor_ticks()
+            texts += [label for t in ticks if lo <= t.get_loc() <= hi
+                      for label in (t.label1, t.label2)]
+    return [t for t in texts if t.get_visible() and t.get_text()]
+
+
+def overlapping(fig, texts=None, gap=3.0):
+    """The pairs of texts (default: axis_texts; or other artists, e.g. a legend) drawn closer
+    than ``gap`` points or overlapping, named by their text (else their type); ``fig`` is drawn
+    first (a closed figure on a new Agg canvas)."""
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    texts = axis_texts(fig) if texts is None else texts
+    pad = 0.5 * gap * fig.dpi / 72.0  # pixels added on each side of each box
+    boxes = [(t.get_text() if hasattr(t, "get_text") else type(t).__name__,
+              t.get_window_extent(canvas.get_renderer()).padded(pad)) for t in texts]
+    return [(a, b) for i, (a, box) in enumerate(boxes) for b, other in boxes[i + 1:]
+            if box.overlaps(other)]
+
+
+def cut_off(fig):
+    """The axis_texts of ``fig`` drawn partly outside the figure."""
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    inside = fig.bbox.padded(0.5)
+    boxes = [(t.get_text(), t.get_window_extent(canvas.get_renderer())) for t in axis_texts(fig)]
+    return [text for text, box in boxes
+            if not (inside.contains(*box.p0) and inside.contains(*box.p1))]
 
 
 def sod_profile(path, n):
@@ -106,5 +145,44 @@ def test_figA1_shocktube_1b(tmp_path):
                label=[lab for _, lab in SCHEMES], resolution=[250] * 3, n_particles=[100] * 3,
                l1_rho=[0.1] * 3, l1_vx=[0.05] * 3, l1_By=[0.11, 0.11, 0.1])
     out = tmp_path / "figA1_shocktube_1b.pdf"
-    figA1_shocktube_1b.plot(profiles=profiles, reference=tmp_path / "ref.h5", l1=l1, out=out)
+    fig = figA1_shocktube_1b.plot(profiles=profiles, reference=tmp_path / "ref.h5", l1=l1,
+                                  out=out)
     assert out.stat().st_size > 0 and out.with_suffix(".png").stat().st_size > 0
+    # the L1 table also has Standard, which is not plotted: only the plotted two are listed
+    l1_text = [t.get_text() for t in fig.axes[0].texts if "L1(By)" in t.get_text()]
+    assert l1_text == ["PM05 cleaned: L1(By) = 0.11\nTP13 cleaned: L1(By) = 0.1"]
+
+
+def test_validation_gravity(tmp_path):
+    t = np.linspace(0.0, 3.0, 31)
+    ev = write(tmp_path / "evrard.csv", time=t, kinetic_energy=0.2 * t, thermal_energy=0.1 + t,
+               potential_energy=-0.7 - 1.2 * t, total_energy=np.full(t.size, -0.6),
+               total_rel_change=np.full(t.size, 1e-3))
+    z = np.array([60.0, 30.0, 20.0, 10.0, 5.0, 3.0, 2.0, 1.5])  # the ci outputs
+    zd = write(tmp_path / "zeldovich.csv", redshift=z, amplitude=2.0 / (1 + z),
+               linear=2.0 / (1 + z), rel_error=np.zeros(z.size))
+    fig = validation_gravity.plot(ev, zd, tmp_path / "validation_gravity.pdf")
+    assert (tmp_path / "validation_gravity.png").stat().st_size > 0
+    assert overlapping(fig) == []  # every output's 1 + z as a tick collided ("3.02.5")
+    ticks = [t.get_text() for t in fig.axes[1].xaxis.get_ticklabels() if t.get_text()]
+    assert {"3", "10", "50"} <= set(ticks)
+
+
+def test_sweep_sigma(tmp_path):
+    sigma = np.array([0.2, 0.5, 1.0, 2.0, 5.0])
+    n = sigma.size
+    table = pd.DataFrame({"setup": ["orszag_tang"] * n + ["cluster"] * n,
+                          "sigma": np.r_[sigma, sigma],
+                          "mean_log_divb_error": np.r_[-2.0 - 0.1 * sigma, -1.5 - 0.1 * sigma],
+                          "magnetic_energy": np.r_[0.2 + 0.01 * sigma, [np.nan] * n],
+                          "emag_erg_cm3": np.r_[[np.nan] * n, 1e-14 * (1 + 0.1 * sigma)],
+                          "central_B_gauss": np.r_[[np.nan] * n, 1e-7 * (1 + 0.1 * sigma)]})
+    path = tmp_path / "sigma_sweep.csv"
+    table.to_csv(path, index=False)
+    fig = sweep_sigma.plot(path, tmp_path / "sweep_sigma.pdf")
+    assert (tmp_path / "sweep_sigma.png").stat().st_size > 0
+    # 2 + 3 quantities: five panels, each with data (no empty grid slot)
+    panels = [ax for ax in fig.get_axes() if ax.get_visible()]
+    assert len(panels) == 5
+    assert all(any(len(ln.get_xdata()) == n for ln in ax.get_lines()) for ax in panels)
+    assert overlapping(fig) == []  # minor log tick labels of sigma collided

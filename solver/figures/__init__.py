@@ -6,6 +6,16 @@ import matplotlib
 matplotlib.use("Agg")
 
 
+def log_ticks(axis, subs=(1.0, 2.0, 5.0)):
+    """Major ticks of a log ``axis`` (ax.xaxis or ax.yaxis) at subs x 10^k, labelled as plain
+    numbers (0.2, 0.5, 1, 2, 5, 10, ...), and no minor tick labels (they collide over less than
+    a couple of decades)."""
+    from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
+    axis.set_major_locator(LogLocator(subs=subs))
+    axis.set_major_formatter(StrMethodFormatter("{x:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def save(fig, out):
     """Write ``fig`` to the PDF ``out`` and a PNG beside it (200 dpi)."""
     out = Path(out)

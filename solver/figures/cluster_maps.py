@@ -35,6 +35,7 @@ from matplotlib.patches import Circle
 
 from ..analysis.mhd_tests import read_maps
 from ..schemes import SCHEMES
+from . import log_ticks
 
 # map name in slices.h5: (colour-bar label, colour map, (vmin, vmax), take log10)
 SLICE_QUANTITY = {
@@ -117,6 +118,14 @@ def sci(x, digits=3):
     return rf"{m:.{digits}g}\times10^{{{e}}}"
 
 
+def sci_range(lo, hi, decimals=2):
+    """lo to hi as mathtext on the exponent of hi, "8.32 to 8.42 x 10^12" (a hyphen between
+    two numbers reads as a minus sign)."""
+    e = int(np.floor(np.log10(abs(hi))))
+    a, b = lo / 10.0 ** e, hi / 10.0 ** e
+    return rf"{a:.{decimals}f}\;\mathrm{{to}}\;{b:.{decimals}f}\times10^{{{e}}}"
+
+
 def slice_image(arrays, name):
     """The image drawn for one slice quantity (see the module docstring for its NaN/inf)."""
     vmin = SLICE_QUANTITY[name][2][0]
@@ -187,7 +196,7 @@ def slice_grid(slices, schemes_in="columns", panel=2.7, title=None):
     elif np.isclose(min(m200), max(m200), rtol=5e-3):
         mass = f"$M_{{200}} = {sci(m200[0])}\\,$M$_\\odot$"
     else:
-        mass = f"$M_{{200}} = {sci(min(m200))}$-${sci(max(m200))}\\,$M$_\\odot$"
+        mass = f"$M_{{200}} = {sci_range(min(m200), max(m200))}\\,$M$_\\odot$"
     head = f"{title}, " if title else ""
     fig.suptitle(f"{head}$z = {abs(z):.2g}$, {mass}\n"
                  r"xy slices through the centre, dashed circle: $r_{200}$", fontsize=9.5)
@@ -195,7 +204,9 @@ def slice_grid(slices, schemes_in="columns", panel=2.7, title=None):
 
 
 def mark_r200(axes, tables, label=True):
-    """A dotted vertical line at the median r200 (kpc) of the profile tables on each axis."""
+    """A dotted vertical line at the median r200 (kpc) of the profile tables on each axis,
+    labelled by a tick above the first axis (outside the panel, so no legend or curve hides
+    it)."""
     r200 = np.array([df["r200_kpc"].iloc[0] for _, df in tables
                      if "r200_kpc" in df and len(df)], float)
     r200 = r200[np.isfinite(r200) & (r200 > 0)]
@@ -205,8 +216,9 @@ def mark_r200(axes, tables, label=True):
     for ax in axes:
         ax.axvline(r, color="0.5", lw=0.8, ls=":", zorder=0)
     if label:
-        axes[0].text(r, 0.97, r" $r_{200}$", transform=axes[0].get_xaxis_transform(),
-                     ha="left", va="top", fontsize=8, color="0.4")
+        top = axes[0].secondary_xaxis("top")
+        top.set_xticks([r], labels=[r"$r_{200}$"], fontsize=8, color="0.4")
+        top.set_xticks([], minor=True)
     return r
 
 
@@ -245,13 +257,11 @@ def omitted_note(omitted):
 
 def radius_axis(ax, tables):
     """Log radius axis in kpc over the profiles' shells, labelled 10, 100, 1000."""
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
     lo = [df["r_lo_kpc"].min() for _, df in tables if "r_lo_kpc" in df]
     hi = [df["r_hi_kpc"].max() for _, df in tables if "r_hi_kpc" in df]
     ax.set_xscale("log")
     lo, hi = np.nanmin(lo, initial=np.inf), np.nanmax(hi, initial=-np.inf)
     if np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi:
         ax.set_xlim(lo, hi)
-    ax.xaxis.set_major_formatter(ScalarFormatter())
-    ax.xaxis.set_minor_formatter(NullFormatter())
+    log_ticks(ax.xaxis, subs=(1.0,))
     ax.set_xlabel(r"$r$ [kpc]")

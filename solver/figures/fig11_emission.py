@@ -1,6 +1,7 @@
 """Fig. 11: synthetic X-ray intensity log10 I_X (erg/s/cm^2) of the high-resolution Cleaned
 cluster at z = 0 in the xy, xz and yz planes with the 1.4 GHz radio intensity I_R as contours
-at 1e4, 1e5 and 1e6 Jy (left), and the point-by-point log I_R - log I_X of the pixels with the
+at 1e4, 1e5 and 1e6 Jy (left; the levels inside the map's range of I_R, each panel's title
+saying which, or that none is), and the point-by-point log I_R - log I_X of the pixels with the
 least-squares fits of eq. 17 over all pixels (blue) and over I_X <= 1e-4 erg/s/cm^2 (red)
 (right), their slopes in the legend.
 
@@ -14,6 +15,7 @@ import pandas as pd
 
 from ..analysis.mhd_tests import read_maps
 from . import save
+from .cluster_maps import sci
 
 PLANES = ("xy", "xz", "yz")
 CONTOURS_JY = (1e4, 1e5, 1e6)
@@ -21,8 +23,23 @@ DECADES = 4.0
 FIT_STYLE = {"all": ("tab:blue", "all pixels"), "faint": ("tab:red", r"$I_X \leq 10^{-4}$")}
 
 
+def decades(values):
+    """Mathtext 10^{a,b,...} of decades (e.g. 1e4, 1e5 -> 10^{4,5})."""
+    return "$10^{" + ",".join(f"{np.log10(v):.0f}" for v in values) + "}$"
+
+
+def contour_note(levels, lo, hi):
+    """What the contours of a map with finite I_R in [lo, hi] Jy show: the levels drawn, or
+    that no level of CONTOURS_JY is in the range (then there are no contours)."""
+    if levels:
+        return f"$I_R$ contours at {decades(levels)} Jy"
+    return (f"no $I_R$ contour level ({decades(CONTOURS_JY)} Jy) within the map's range,\n"
+            f"$I_R$ = ${sci(lo, 2)}$ to ${sci(hi, 2)}$ Jy")
+
+
 def plot(maps, fits, out):
-    """maps: [emission.h5] of the run; fits: [emission_fit.csv] of the same run."""
+    """maps: [emission.h5] of the run; fits: [emission_fit.csv] of the same run. Returns the
+    (closed) figure."""
     if not maps:
         raise ValueError("fig11_emission needs the emission maps of one run")
     arrays, attrs = read_maps(maps[0])
@@ -33,7 +50,8 @@ def plot(maps, fits, out):
     with np.errstate(divide="ignore"):
         logx = {p: np.log10(arrays[f"I_X_{p}"]) for p in PLANES}
     top = max(np.nanmax(np.where(np.isfinite(v), v, np.nan)) for v in logx.values())
-    fig, axes = plt.subplots(3, 2, figsize=(9.5, 12), constrained_layout=True)
+    fig, axes = plt.subplots(3, 2, figsize=(9.5, 12), layout="constrained")
+    fig.get_layout_engine().set(wspace=0.1)  # the colour bars' labels clear of the scatter's
     for row, plane in enumerate(PLANES):
         ax = axes[row, 0]
         ext = np.asarray(extents[plane], float)
@@ -42,13 +60,16 @@ def plot(maps, fits, out):
         im = ax.imshow(logx[plane], origin="lower", extent=tuple(ext), cmap="inferno",
                        vmin=top - DECADES, vmax=top, interpolation="nearest")
         radio = arrays[f"I_R_{plane}"] * jy
-        if np.nanmax(radio) > CONTOURS_JY[0]:
-            ax.contour(radio, levels=CONTOURS_JY, origin="lower", extent=tuple(ext),
+        finite = radio[np.isfinite(radio)]
+        lo, hi = (finite.min(), finite.max()) if finite.size else (np.nan, np.nan)
+        levels = [c for c in CONTOURS_JY if lo < c < hi]  # those contour() can draw
+        if levels:
+            ax.contour(radio, levels=levels, origin="lower", extent=tuple(ext),
                        colors="white", linewidths=0.8)  # extent as imshow's: pixel edges
         ax.set_xlabel(f"${plane[0]}$ [Mpc]")
         ax.set_ylabel(f"${plane[1]}$ [Mpc]")
-        ax.set_title(f"{plane.upper()}: " + r"$\log_{10} I_X$, $I_R$ contours at "
-                     r"$10^{4,5,6}$ Jy", fontsize=9)
+        ax.set_title(f"{plane.upper()}: " + r"$\log_{10} I_X$" + "\n"
+                     + contour_note(levels, lo, hi), fontsize=9)
         fig.colorbar(im, ax=ax, label=r"$\log_{10} I_X$ [erg s$^{-1}$ cm$^{-2}$]", shrink=0.85)
         ax = axes[row, 1]
         ix, ir = arrays[f"I_X_{plane}"].ravel(), arrays[f"I_R_{plane}"].ravel() * jy
@@ -69,3 +90,4 @@ def plot(maps, fits, out):
                  f"$L_{{X,500}}$ = {float(attrs['L_X500_erg_s']):.3g} erg/s", fontsize=11)
     save(fig, out)
     plt.close(fig)
+    return fig

@@ -1,11 +1,12 @@
 """The sigma sweep: each quantity of results/{scale}/sweep/sigma_sweep.csv against the cleaning
 parameter sigma (log axis, the paper's range 0.2-5), one row per setup (Orszag-Tang vortex at
 t_end: mean divergence error and magnetic energy; cluster at z = 0: mean divergence error and
-eps_mag inside r200, central |B|), the paper's choice sigma = 1 dashed."""
+eps_mag inside r200, central |B|), the paper's choice sigma = 1 dashed. Each row is a subfigure
+as wide as the figure, so rows with fewer quantities leave no empty panel."""
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from . import save
+from . import log_ticks, save
 
 PANELS = {  # setup: [(column, label, log y)]
     "orszag_tang": [("mean_log_divb_error", r"$\langle\log_{10}(h|\nabla\cdot B|/|B|)\rangle$",
@@ -18,28 +19,27 @@ TITLES = {"orszag_tang": "Orszag-Tang vortex, Cleaned", "cluster": "Cluster at z
 
 
 def plot(table, out):
+    """table: sweep/sigma_sweep.csv. Returns the (closed) figure."""
     df = pd.read_csv(table)
     setups = [s for s in PANELS if s in set(df["setup"])]
     ncol = max(len(PANELS[s]) for s in setups)
-    fig, axes = plt.subplots(len(setups), ncol, figsize=(3.6 * ncol, 3.2 * len(setups)),
-                             squeeze=False, constrained_layout=True)
-    for row, setup in enumerate(setups):
+    fig = plt.figure(figsize=(3.6 * ncol, 3.4 * len(setups)), layout="constrained")
+    rows = fig.subfigures(len(setups), 1, squeeze=False)[:, 0]
+    for subfig, setup in zip(rows, setups):
         d = df[df["setup"] == setup].sort_values("sigma")
-        for col in range(ncol):
-            ax = axes[row, col]
-            if col >= len(PANELS[setup]):
-                ax.axis("off")
-                continue
-            key, label, log = PANELS[setup][col]
+        subfig.suptitle(TITLES[setup], fontsize=10, x=0.02, ha="left")
+        for col, (key, label, log) in enumerate(PANELS[setup]):
+            ax = subfig.add_subplot(1, len(PANELS[setup]), col + 1)
             ax.plot(d["sigma"], d[key], "o-", color="tab:green")
             ax.axvline(1.0, color="0.4", ls="--", lw=0.8, label=r"$\sigma = 1$ (paper)")
             ax.set_xscale("log")
+            log_ticks(ax.xaxis)  # 0.2, 0.5, 1, 2, 5
             if log:
                 ax.set_yscale("log")
             ax.set_xlabel(r"cleaning parameter $\sigma$")
             ax.set_ylabel(label)
             if col == 0:
-                ax.set_title(TITLES[setup], fontsize=10, loc="left")
                 ax.legend(fontsize=8)
     save(fig, out)
     plt.close(fig)
+    return fig

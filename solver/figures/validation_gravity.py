@@ -3,16 +3,16 @@ test of SPH with gravity), and the Zel'dovich plane wave's displacement amplitud
 sphere against linear theory D(z)/D(z_c) (log axes, as growth plots are)."""
 import matplotlib.pyplot as plt
 import pandas as pd
-from matplotlib.ticker import NullFormatter, ScalarFormatter
 
-from . import save
+from . import log_ticks, save
 
 CURVES = [("kinetic_energy", "kinetic"), ("thermal_energy", "thermal"),
           ("potential_energy", "potential"), ("total_energy", "total")]
 
 
 def plot(evrard, zeldovich, out):
-    """evrard: evrard_energy.csv; zeldovich: zeldovich_growth.csv."""
+    """evrard: evrard_energy.csv; zeldovich: zeldovich_growth.csv. Returns the (closed)
+    figure."""
     ev, zd = pd.read_csv(evrard), pd.read_csv(zeldovich)
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
     for key, label in CURVES:
@@ -26,9 +26,7 @@ def plot(evrard, zeldovich, out):
     b.loglog(one, zd["linear"], "k-", lw=1, label=r"linear theory $D(z)/D(z_c)$")
     b.loglog(one, zd["amplitude"], "o", color="tab:red", label="particles (inner half)")
     b.invert_xaxis()
-    b.set_xticks(sorted(one.round(2).unique()))
-    b.xaxis.set_major_formatter(ScalarFormatter())
-    b.xaxis.set_minor_formatter(NullFormatter())
+    log_ticks(b.xaxis, subs=(1.0, 2.0, 3.0, 5.0))  # 3, 5, 10, 20, 30, 50
     b.set_xlabel(r"$1 + z$")
     b.set_ylabel("displacement amplitude [comoving, units of 1/k]")
     b.set_title(f"Zel'dovich plane wave, largest deviation "
@@ -36,3 +34,4 @@ def plot(evrard, zeldovich, out):
     b.legend(fontsize=8)
     save(fig, out)
     plt.close(fig)
+    return fig
