@@ -28,6 +28,10 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/sweep.smk"
 
 
+onsuccess:
+    print("\n".join(run_summary(config["scale"])))
+
+
 rule all:
     input:
         figures(["validation_sod", "validation_sedov", "validation_gravity"]),

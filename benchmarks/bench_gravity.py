@@ -1,137 +1,158 @@
-"""Tree gravity cost on a clustered (Plummer) distribution of gas and dark matter: tree build,
-refit and the walk for all particles and for active subsets (10%, 1%), in microseconds per target
-particle, on the numba threads given (default 2), with the rms relative force error against direct
-summation on a random sample of targets; "rel" rows use GADGET-2's relative criterion with a_old
-from a geometric theta-0.7 pass (the previous step's |a| in a run). In brackets: the CPU time of
-all threads per target (on a shared machine the wall time also counts the waiting).
+"""Gravity's accuracy and cost, per setting: the radial bias on the homogeneous sphere of
+cosmological initial conditions, rms force errors on clustered matter and on the laptop zoom,
+all against direct summation, and the walk's cost in microseconds per target with all, 10% and 1%
+of the particles active (the block-timestep case), on the numba threads given (default 2).
 
-    python benchmarks/bench_gravity.py [--threads 2] [--sizes 1e5 1e6] [--pytreegrav]
+    python benchmarks/bench_gravity.py [--threads 2] [--plummer 2e4 1e5] [--zoom]
 
-The particles: a Plummer sphere (a = 1, M = 1, G = 1, truncated at 100 a), 20% "gas" (mass m,
-eps = 0.005) and 80% "dark matter" (mass 4 m, eps = 0.01). ``--pytreegrav`` also times the
-candidate solver/gravity.py was chosen against (pytreegrav 1.5 Accel/AccelTarget, group_size 8,
-the same softening) if it is installed (``pip install pytreegrav``; not a dependency). It has no
-refit, so it needs its build every step, and its first call compiles for about a minute in every
-new process.
+Settings: the tree alone with the geometric criterion (theta 0.7, the scales' setting before
+TreePM) and with the relative one (the default alpha, and alpha 1e-4, which is what the tree
+alone needs on homogeneous matter), and TreePM at the defaults (mesh 64, relative alpha): in
+brackets its mesh time per call. Cases:
+  sphere N     the zeldovich setup's uniform sphere at z = 60 (16^3 and 32^3 lattices): bias =
+               mean (a - a_direct).r / a_direct.r over the inner half (the test's bound: 1e-4)
+  plummer N    the two-species Plummer sphere of tests/test_gravity.py (clustered matter)
+  zoom z=60/0  --zoom: the laptop DM-only zoom check run's initial conditions and its z = 0
+               snapshot (results/laptop/ics/standard/; make them with snakemake first), errors
+               of its finest particles
+The targets of the 10% and 1% cases are random; their a_old is the first pass's. Tables of
+measured figures: benchmarks/GRAVITY.md.
 """
 import argparse
 import time
+from pathlib import Path
 
+import h5py
 import numba
 import numpy as np
 
-from solver.gravity import ALPHA, THETA, GravityTree, direct_summation
+from solver.gravity import ALPHA, GravityTree, direct_summation
+from solver.pm import MeshGravity
+from solver.setups import resolve
+from solver.units import COSMO
 
-N_SAMPLE = 1000  # targets checked against direct summation
+SETTINGS = {  # name: (pm_mesh, criterion, parameter)
+    "tree theta 0.7": (0, "geometric", 0.7),
+    f"tree alpha {ALPHA:g}": (0, "relative", ALPHA),
+    "tree alpha 1e-4": (0, "relative", 1e-4),
+    "TreePM": (64, "relative", ALPHA),
+}
+N_SAMPLE = 1500  # targets checked against direct summation
 
 
-def plummer_two_species(n, seed=0):
-    rng = np.random.default_rng(seed)
-    rmax = 100.0
-    x = rng.random(n) * rmax ** 3 / (rmax ** 2 + 1.0) ** 1.5
+def best_of(fn, repeat=3):
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return out, best
+
+
+def evaluate(pos, mass, eps, G, setting):
+    """(field(targets), mesh seconds): the setting's forces of any targets, with a_old of a
+    first full pass, as in a run."""
+    n_mesh, criterion, value = setting
+    acc_long, split, t_mesh = 0.0, 0.0, 0.0
+    if n_mesh:
+        mesh = MeshGravity(n_mesh, workers=numba.get_num_threads())
+        (acc_long, _), t_mesh = best_of(lambda: mesh.field(pos, mass, G))
+        split = mesh.r_s
+    tree = GravityTree()
+    tree.build(pos, mass, eps)
+    if criterion == "geometric":
+        def field(targets):
+            return tree.field(targets, value, G=G, split=split)[0] + _at(acc_long, targets)
+        return field, t_mesh
+    a_old = tree.field(G=G, split=split)[0] + acc_long
+
+    def field(targets):
+        return tree.field(targets, G=G, a_old=a_old[targets], alpha=value,
+                          split=split)[0] + _at(acc_long, targets)
+    return field, t_mesh
+
+
+def _at(a, targets):
+    return a[targets] if isinstance(a, np.ndarray) else a
+
+
+def report(name, pos, mass, eps, G, check, measure=None, bias=False):
+    """One line per setting: the error on the ``check`` targets and the cost."""
+    rng = np.random.default_rng(1)
+    measure = np.arange(len(pos)) if measure is None else measure
+    ref, _ = direct_summation(pos, mass, eps, check, G=G)
+    subsets = {"all": np.arange(len(pos)),
+               "10%": np.sort(rng.choice(measure, len(measure) // 10, replace=False)),
+               "1%": np.sort(rng.choice(measure, len(measure) // 100, replace=False))}
+    for label, setting in SETTINGS.items():
+        field, t_mesh = evaluate(pos, mass, eps, G, setting)
+        acc = field(check)
+        if bias:
+            err = np.mean(np.sum((acc - ref) * pos[check], 1) / np.sum(ref * pos[check], 1))
+            line = f"{name:12s} {label:16s} bias {err:+.1e}"
+        else:
+            e = np.linalg.norm(acc - ref, axis=1) / np.linalg.norm(ref, axis=1)
+            line = f"{name:12s} {label:16s} rms {np.sqrt(np.mean(e ** 2)):.1e}"
+        for sub, targets in subsets.items():
+            field(targets)
+            _, t = best_of(lambda: field(targets))
+            line += f"  {sub} {1e6 * t / len(targets):5.1f}"
+        print(line + " us/target" + (f"  (mesh {1e3 * t_mesh:.0f} ms)" if t_mesh else ""),
+              flush=True)
+
+
+def sphere(resolution):
+    p, model = resolve({"setup": "zeldovich", "resolution": resolution, "gas": False,
+                        "softening_fraction": 0.6})
+    st = model.make_state(p)
+    return st.pos, st.mass, st.soft / (1 + p["z_start"])
+
+
+def plummer(n):
+    """tests/test_gravity.py's clustered fixture at n particles."""
+    rng = np.random.default_rng(11)
+    r12 = np.random.default_rng(12)
+    x = r12.random(n) * 50.0 ** 3 / (50.0 ** 2 + 1.0) ** 1.5
     r = (x ** (-2.0 / 3.0) - 1.0) ** -0.5
-    d = rng.normal(size=(n, 3))
+    d = r12.normal(size=(n, 3))
     pos = r[:, None] * d / np.linalg.norm(d, axis=1)[:, None]
     gas = rng.random(n) < 0.2
     mass = np.where(gas, 1.0, 4.0)
-    mass /= mass.sum()
-    eps = np.where(gas, 0.005, 0.01)
-    return pos, mass, eps
+    return pos, mass / mass.sum(), np.where(gas, 0.005, 0.01)
 
 
-def best_of(fn, repeat):
-    """(result, best wall time); the CPU time of all threads of that run goes to CPU_TIME."""
-    best = (np.inf, np.inf)
-    out = None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        c0 = time.process_time()
-        out = fn()
-        best = min(best, (time.perf_counter() - t0, time.process_time() - c0))
-    CPU_TIME[0] = best[1]
-    return out, best[0]
-
-
-CPU_TIME = [0.0]
-
-
-def rms_error(acc, ref):
-    e = np.linalg.norm(acc - ref, axis=1) / np.linalg.norm(ref, axis=1)
-    return np.sqrt(np.mean(e ** 2))
-
-
-def bench(n, repeat, settings, with_pytreegrav):
-    n = int(n)
-    pos, mass, eps = plummer_two_species(n)
-    rng = np.random.default_rng(1)
-    sample = rng.choice(n, N_SAMPLE, replace=False)
-    ref, _ = direct_summation(pos, mass, eps, sample)
-    tree = GravityTree()
-    _, t_build = best_of(lambda: tree.build(pos, mass, eps), repeat)
-    moved = pos + 1e-3 * rng.normal(size=pos.shape)
-    _, t_refit = best_of(lambda: tree.refit(moved), repeat)
-    tree.refit(pos)
-    print(f"N = {n:8d}  build {1e6 * t_build / n:5.2f}  refit {1e6 * t_refit / n:5.2f} "
-          f"us/particle")
-    subsets = {"all": np.arange(n), "10%": np.sort(rng.choice(n, n // 10, replace=False)),
-               "1%": np.sort(rng.choice(n, n // 100, replace=False))}
-    a_old = np.linalg.norm(tree.field(None, THETA, True)[0], axis=1)
-    for quad, theta, alpha in settings:
-        def own(targets):
-            if alpha is None:
-                return tree.field(targets, theta, quad)
-            return tree.field(targets, quadrupole=quad, a_old=a_old[targets], alpha=alpha)
-        err = rms_error(own(sample)[0], ref)
-        crit = f"theta {theta:.2f}" if alpha is None else f"rel alpha {alpha:.1e}"
-        line = f"  own  {'quad' if quad else 'mono'} {crit}  rms err {err:.2e}  walk"
-        for name, targets in subsets.items():
-            _, t = best_of(lambda: own(targets), repeat)
-            line += (f"  {name} {1e6 * t / len(targets):6.2f} "
-                     f"({1e6 * CPU_TIME[0] / len(targets):.1f})")
-        print(line + "  us/target", flush=True)
-    if with_pytreegrav:
-        import pytreegrav
-        h = 2.8 * eps  # pytreegrav's softening is the spline's support radius
-        for quad, theta, alpha in settings:
-            if alpha is not None:
-                continue
-            pytreegrav.ConstructTree(pos[:1000], mass[:1000], h[:1000], quadrupole=quad)  # compile
-            ptree, t_build = best_of(
-                lambda: pytreegrav.ConstructTree(pos, mass, h, quadrupole=quad), repeat)
-
-            def walk(targets):
-                if len(targets) == n:
-                    return pytreegrav.Accel(pos, mass, h, theta=theta, tree=ptree, parallel=True,
-                                            quadrupole=quad, method="tree")
-                return pytreegrav.AccelTarget(pos[targets], None, None, h[targets], None,
-                                              theta=theta, tree=ptree, parallel=True,
-                                              quadrupole=quad, method="tree")
-            walk(sample)  # compile
-            err = rms_error(walk(np.arange(n))[sample], ref)
-            line = (f"  ptg  {'quad' if quad else 'mono'} theta {theta:.2f}  rms err {err:.2e}  "
-                    f"build {1e6 * t_build / n:5.2f} us/particle, walk")
-            for name, targets in subsets.items():
-                _, t = best_of(lambda: walk(targets), repeat)
-                line += (f"  {name} {1e6 * t / len(targets):6.2f} "
-                         f"({1e6 * CPU_TIME[0] / len(targets):.1f})")
-            print(line + "  us/target", flush=True)
+def zoom_snapshot(path, z):
+    with h5py.File(path) as f:
+        p = f["PartType1"]
+        return (p["Coordinates"][:], p["Masses"][:],
+                p["Softening"][:] * min(1.0, 1.0 / (1.0 + z)))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--sizes", type=float, nargs="+", default=[1e5, 1e6])
-    ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--pytreegrav", action="store_true")
+    ap.add_argument("--plummer", type=float, nargs="*", default=[2e4])
+    ap.add_argument("--zoom", action="store_true")
     a = ap.parse_args()
     numba.set_num_threads(a.threads)
-    print(f"threads = {numba.get_num_threads()}; wall-clock microseconds (best of {a.repeat}), "
-          "in brackets the CPU time of all threads")
-    settings = [(True, THETA, None), (True, 0.5, None), (True, 0.3, None), (False, 0.5, None),
-                (True, None, ALPHA), (True, None, 1e-3)]
-    bench(2e4, 1, settings, False)  # compile
-    for n in a.sizes:
-        bench(n, a.repeat, settings, a.pytreegrav)
+    print(f"threads = {numba.get_num_threads()}; wall-clock microseconds per target (best of 3)")
+    report("compile", *plummer(2000), 1.0, np.arange(100))
+    for res in (16, 32):
+        pos, mass, eps = sphere(res)
+        r = np.linalg.norm(pos, axis=1)
+        report(f"sphere {len(pos)}", pos, mass, eps, COSMO.G, np.flatnonzero(r < 0.5 * r.max()),
+               bias=True)
+    for n in a.plummer:
+        pos, mass, eps = plummer(int(n))
+        sample = np.random.default_rng(0).choice(len(pos), N_SAMPLE, replace=False)
+        report(f"plummer {len(pos)}", pos, mass, eps, 1.0, sample)
+    if a.zoom:
+        ics = Path("results/laptop/ics/standard")
+        for z, path in ((60.0, ics / "particles_dm.h5"), (0.0, ics / "run" / "final.h5")):
+            pos, mass, eps = zoom_snapshot(path, z)
+            fine = np.flatnonzero(mass == mass.min())
+            sample = np.random.default_rng(0).choice(fine, N_SAMPLE, replace=False)
+            report(f"zoom z={z:g}", pos, mass, eps, COSMO.G, sample, measure=fine)
 
 
 if __name__ == "__main__":

@@ -56,7 +56,17 @@ def ci(tmp_path_factory):
     work = workflow_copy(tmp_path_factory.mktemp("ci"))
     run = snakemake(work, "--cores", "2", "--config", "scale=ci")
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-5000:]
+    (work / "results" / "ci" / "snakemake.out").write_text(run.stdout + run.stderr)
     return work / "results" / "ci"
+
+
+def test_the_dag_ends_with_a_summary(ci):
+    """The last lines of the DAG say where the figures and the report are and which jobs took
+    longest (from their benchmark files)."""
+    out = (ci / "snakemake.out").read_text()
+    assert "figures (PDF and PNG) in results/ci/figures/" in out
+    assert "snakemake --report report.html" in out
+    assert "Longest jobs (wall time): " in out and "cosmo/" in out
 
 
 def test_every_figure_and_table_exists(ci):

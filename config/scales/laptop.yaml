@@ -51,8 +51,11 @@ idealized:
 # the zoom ICs (workflow/rules/ics.smk): the paper's procedure (8 and 4 r200, 8x and 64x lower
 # masses; `high` 512x) on a 32^3 parent in a 100 Mpc/h sphere: parent particles of 3.1e12 Msun,
 # the finest 4.0e10 (DM) + 8.1e9 (gas) at `standard` (effective 128^3), 5.0e9 + 1.0e9 at `high`
-# (effective 256^3); with seed 1 the halo is M200 = 1.56e14 Msun with 15808 (standard) or
-# 126464 (high) gas particles
+# (effective 256^3). Gravity: the cosmological defaults (TreePM, 64^3 mesh, relative criterion).
+# With seed 1 the parent's halo nearest the target is M200 = 1.62e14 Msun (52 particles in r200);
+# the standard zoom has 26,240 gas particles (70,012 in all), and its DM-only check run ends at
+# M200 = 1.64e14 with no low-resolution particle within 5 r200 (measured: parent 96 s, check
+# 699 s on a loaded machine; benchmarks/GRAVITY.md has the quiet figures)
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 1, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
@@ -67,18 +70,18 @@ zoom:
     threads: 2
     resources: {mem_mb: 4000, runtime: 240}
 
-# the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z);
-# the geometric opening criterion (theta = 0.7, quadrupoles: rms force error 2e-3) costs a
-# quarter of the relative one. Measured: standard (48,954 particles) 4.6e7 updates, 4.5-20 min
-# on 2 threads (shared machine), 370 MB; high (270,266) 2.9e8 updates, 77-79 min on 1 thread
-# each (the two at once), 750 MB
+# the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z).
+# Measured before TreePM (geometric criterion, 15,808-gas zoom): standard (48,954 particles)
+# 4.6e7 updates, 4.5-20 min on 2 threads, 370 MB; high (270,266) 2.9e8 updates, 77-79 min on
+# 1 thread each, 750 MB. The accurate gravity and the larger zoom of the TreePM-selected halo
+# cost more: see the session note of 2026-12-15 for the runs made since
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
   params: {}
   resolutions:
     standard: {threads: 2, resources: {mem_mb: 4000, runtime: 600}}
-    high: {threads: 2, resources: {mem_mb: 2000, runtime: 480}}
+    high: {threads: 2, resources: {mem_mb: 4000, runtime: 1440}}
   analysis: {mem_mb: 4000, runtime: 30}
   slices: {pixels: 256, width_kpc: 4000.0}
   emission: {pixels: 256, width_kpc: 2900.0}

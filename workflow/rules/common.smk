@@ -260,3 +260,25 @@ def figures(names):
     """The PDF and PNG of each figure at the configured scale."""
     return expand("results/{scale}/figures/{name}.{ext}", scale=config["scale"], name=names,
                   ext=["pdf", "png"])
+
+
+def run_summary(scale):
+    """The lines printed when the DAG has finished: where the figures, the report and the
+    scorecard are, and the longest jobs (from their benchmark files)."""
+    root = Path(f"results/{scale}")
+    figures = sorted((root / "figures").glob("*.pdf"))
+    lines = [f"Done: {len(figures)} figures (PDF and PNG) in {root / 'figures'}/",
+             "Report: .venv/bin/snakemake --report report.html (every figure with its caption)"]
+    claims = root / "claims.csv"
+    if claims.exists():
+        lines.append(f"Scorecard of the paper's claims: {claims}")
+    jobs = []
+    for tsv in root.rglob("benchmark.tsv"):
+        rows = tsv.read_text().splitlines()
+        if len(rows) > 1:
+            jobs.append((float(rows[-1].split("\t")[0]), tsv.parent))
+    if jobs:
+        lines.append("Longest jobs (wall time): " + "; ".join(
+            f"{path.relative_to(root)} {seconds / 60:.0f} min"
+            for seconds, path in sorted(jobs, reverse=True)[:5]))
+    return lines

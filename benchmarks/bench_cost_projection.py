@@ -1,0 +1,113 @@
+"""Paper-scale cost projection: the CPU time per particle update of a cosmological TreePM + SPMHD
+step measured at three particle numbers spanning 10x, fitted as a + b ln N, and the CPU-hours it
+projects for the paper-scale parent, standard and high runs.
+
+    python benchmarks/bench_cost_projection.py [--threads 2]
+
+The measured runs: the zeldovich setup's expanding sphere of dark matter and gas (scheme cleaned,
+seed field, the cosmological defaults: TreePM with a 64^3 mesh; the paper scale's 256^3 mesh
+costs ~3 s per PM step more, ~0.5 CPU-hours a run) from z = 60 to 30, at 16, 24 and 34 cells
+across. CPU time counts every thread (process_time). The projection multiplies, per run:
+    particle numbers of config/scales/paper.yaml's ICs: the parent sphere's lattice points, and
+        for a zoom the parent cells of the refinement regions scaled from the laptop zoom's
+        (results/laptop/ics/halo.json mask_cells; the same comoving regions hold 64x as many
+        cells of the paper's 200 Mpc/h / 256^3 grid as of the laptop's 100 Mpc/h / 32^3),
+        refined 8x and 64x (high: 512x), gas beside the finest dark matter;
+    updates per particle of the laptop runs of the same kind (their diagnostics.csv: the parent
+        and check runs in results/laptop/ics, the cluster runs in results/laptop/cosmo), which
+        the paper's runs share (the same timestep criteria, ln a range and max step);
+    the fitted cost at the run's particle number.
+"""
+import argparse
+import json
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import pandas as pd
+import yaml
+
+from solver.integrate import run
+from solver.setups import resolve
+
+LAPTOP = Path("results/laptop")
+
+
+def cost_per_update(resolution):
+    """(N, CPU microseconds per particle update) of the sphere from z = 60 to 30."""
+    user = {"setup": "zeldovich", "resolution": resolution, "scheme": "cleaned",
+            "B_comoving_gauss": 1e-11, "softening_fraction": 0.05, "z_end": 30.0,
+            "output_redshifts": [30.0], "n_diagnostics": 20}
+    p, setup = resolve(user)
+    out = tempfile.mkdtemp()
+    try:
+        c0 = time.process_time()
+        state = run(p, out, setup.make_state, log=lambda *_: None)
+        cpu = time.process_time() - c0
+        updates = pd.read_csv(Path(out) / "diagnostics.csv")["n_updates"].iloc[-1]
+    finally:
+        shutil.rmtree(out)
+    return state.n, 1e6 * cpu / updates
+
+
+def updates_per_particle(path):
+    d = pd.read_csv(path / "diagnostics.csv") if (path / "diagnostics.csv").exists() else None
+    if d is None:
+        return None
+    import h5py
+    with h5py.File(path / "final.h5") as f:
+        n = int(np.sum(f["Header"].attrs["NumPart_Total"]))
+    return d["n_updates"].iloc[-1] / n
+
+
+def paper_particles():
+    """(parent, standard, high) particle numbers (gas included) of the paper-scale ICs."""
+    cfg = yaml.safe_load(Path("config/scales/paper.yaml").read_text())["zoom"]["ics"]
+    n = cfg["n_parent"]
+    c = np.arange(n) + 0.5 - n / 2
+    x, y = np.meshgrid(c, c, indexing="ij")
+    parent = int(sum(np.count_nonzero(x ** 2 + y ** 2 + z ** 2 < (n / 2) ** 2) for z in c))
+    outer, inner = json.loads((LAPTOP / "ics/halo.json").read_text())["mask_cells"]
+    lap = yaml.safe_load(Path("config/scales/laptop.yaml").read_text())["zoom"]["ics"]
+    scale = (cfg["n_parent"] / cfg["box_mpc_h"] / (lap["n_parent"] / lap["box_mpc_h"])) ** 3
+    outer, inner = outer * scale, inner * scale
+    counts = {}
+    for res, (f1, f2) in cfg["factors"].items():
+        level1 = (outer - inner) * f1 ** 3
+        finest = inner * (f1 * f2) ** 3
+        counts[res] = int(parent - outer + level1 + 2 * finest)
+    return parent, counts["standard"], counts["high"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--threads", type=int, default=2)
+    a = ap.parse_args()
+    numba.set_num_threads(a.threads)
+    cost_per_update(8)  # compile
+    points = [cost_per_update(r) for r in (16, 24, 34)]
+    print(f"threads = {numba.get_num_threads()}; CPU time per particle update (all threads):")
+    for n, us in points:
+        print(f"  N = {n:7d}  {us:6.2f} us")
+    b, a0 = np.polyfit(np.log([p[0] for p in points]), [p[1] for p in points], 1)
+    runs = {"parent": (LAPTOP / "ics/parent/run", 0),
+            "standard": (LAPTOP / "cosmo/standard/cleaned", 1),
+            "high": (LAPTOP / "cosmo/high/cleaned", 2)}
+    numbers = paper_particles()
+    print(f"fit: {a0:.2f} + {b:.2f} ln N us; paper-scale projection:")
+    for name, (path, k) in runs.items():
+        upp = updates_per_particle(path)
+        if upp is None:
+            print(f"  {name:8s} N = {numbers[k]:.3g}: no laptop run in {path} for its updates")
+            continue
+        us = a0 + b * np.log(numbers[k])
+        hours = numbers[k] * upp * us * 1e-6 / 3600
+        print(f"  {name:8s} N = {numbers[k]:.3g}  {upp:6.0f} updates/particle (laptop)  "
+              f"{us:5.1f} us/update  {hours:8.0f} CPU-hours")
+
+
+if __name__ == "__main__":
+    main()
