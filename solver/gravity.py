@@ -142,6 +142,17 @@ def _relative_nodes(node_lo, node_hi, node_mass, order, err2, ctr, half):
 
 
 @njit(cache=True, inline="always")
+def _box_gap2(node_lo, node_hi, nd, x, y, z):
+    """Squared distance from (x, y, z) to the box of node nd (0 inside it)."""
+    d = max(node_lo[nd, 0] - x, x - node_hi[nd, 0], 0.0)
+    g2 = d * d
+    d = max(node_lo[nd, 1] - y, y - node_hi[nd, 1], 0.0)
+    g2 += d * d
+    d = max(node_lo[nd, 2] - z, z - node_hi[nd, 2], 0.0)
+    return g2 + d * d
+
+
+@njit(cache=True, inline="always")
 def _rpow(r2, npow):
     """r2^npow for npow 4 or 5, branch-free."""
     r8 = (r2 * r2) * (r2 * r2)
@@ -515,12 +526,7 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 if far2 > rcut2:
                     for t in range(gn):
                         if (msk >> t) & 1:
-                            d = max(node_lo[nd, 0] - tx[t], tx[t] - node_hi[nd, 0], 0.0)
-                            g2 = d * d
-                            d = max(node_lo[nd, 1] - ty[t], ty[t] - node_hi[nd, 1], 0.0)
-                            g2 += d * d
-                            d = max(node_lo[nd, 2] - tz[t], tz[t] - node_hi[nd, 2], 0.0)
-                            g2 += d * d
+                            g2 = _box_gap2(node_lo, node_hi, nd, tx[t], ty[t], tz[t])
                             if g2 > max(rcut2, max(th[t], hn) ** 2):
                                 msk &= ~(np.int64(1) << t)
                     if msk == 0:
@@ -576,12 +582,7 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                             | (abs(tz[t] - node_ctr[nd, 2]) >= hl))
                     else:
                         ok = r2 > r2o
-                    d = max(node_lo[nd, 0] - tx[t], tx[t] - node_hi[nd, 0], 0.0)
-                    g2 = d * d
-                    d = max(node_lo[nd, 1] - ty[t], ty[t] - node_hi[nd, 1], 0.0)
-                    g2 += d * d
-                    d = max(node_lo[nd, 2] - tz[t], tz[t] - node_hi[nd, 2], 0.0)
-                    g2 += d * d
+                    g2 = _box_gap2(node_lo, node_hi, nd, tx[t], ty[t], tz[t])
                     h1 = max(th[t], hn)
                     okv[t] = ok & (g2 > h1 * h1)
                 for t in range(gn):

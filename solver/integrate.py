@@ -265,7 +265,7 @@ class Simulation:
                               s.ti_step, ti, dt_tick, max_ticks, p["courant"], p["force_factor"],
                               p["eta_grav"] if self.gravity else 0.0)
             if steps.min() < 1:
-                self._underflow(targets, steps, lists, slot, vsig, t0 + ti * dt_tick, dt_tick)
+                self._underflow(targets, steps, vsig, t0 + ti * dt_tick, dt_tick)
             wake_neighbours(targets, *lists, slot, steps, ti, s.ti_begin, s.ti_step, s.vel, s.u,
                             s.B, s.psi, s.acc, s.dudt, s.dBdt, s.dpsidt, dt_tick)
             dt_new = steps * dt_tick
@@ -313,12 +313,11 @@ class Simulation:
                                f"{self.when(t)}; the run stops, its last snapshot is the last "
                                "good state")
 
-    def _underflow(self, targets, steps, lists, slot, vsig, t, dt_tick):
+    def _underflow(self, targets, steps, vsig, t, dt_tick):
         """The RunError of a step shorter than one tick of the timeline, naming the particles
-        and the criterion that set their steps (timestep.py's, with the same constants)."""
+        and the criterion that set their steps (timestep.py's, with its constants)."""
         s = self.state
         p = self.p
-        offsets, counts, nbrs = lists
         a = np.linalg.norm(s.acc + s.acc_long, axis=1)
         eps = self.softening()
         lines = []
@@ -329,13 +328,12 @@ class Simulation:
                         "force": p["force_factor"] * np.sqrt(s.h[i] / a[i]),
                         "gravity": np.sqrt(2 * p["eta_grav"] * eps[i] / a[i])
                         if self.gravity else np.inf}
-            js = nbrs[offsets[k]:offsets[k] + counts[k]]
-            own = min(v for v in crit.values() if np.isfinite(v) and v > 0) \
-                if any(np.isfinite(v) and v > 0 for v in crit.values()) else np.inf
-            if len(js) and own >= dt_tick:
-                crit = {"limiter (neighbour's step x 4)": own}
-            name = min(crit, key=lambda c: crit[c] if np.isfinite(crit[c]) else np.inf)
-            lines.append(f"particle ID {s.ids[i]} at {s.pos[i]}: {name} step {crit[name]:.3g}")
+            crit = {c: v if v > 0 and np.isfinite(v) else np.inf for c, v in crit.items()}
+            name = min(crit, key=crit.get)
+            if crit[name] >= dt_tick:  # its own criteria allow a tick: a neighbour's step rules
+                name = "limiter (4x a neighbour's)"
+            lines.append(f"particle ID {s.ids[i]} at {s.pos[i]}: {name} step, own criteria "
+                         f"{min(crit.values()):.3g}")
         raise RunError(f"timestep underflow in step {self.n_steps} at {self.when(t)}: "
                        f"{int((steps < 1).sum())} particle(s) need a step shorter than "
                        f"2^-{TICK_BITS} of the interval ({dt_tick:.3g}); " + "; ".join(lines))

@@ -91,17 +91,20 @@ def test_point_mass_through_the_tree(eps_test):
 
 
 # -- tree against direct summation --------------------------------------------------------------
-@pytest.fixture(scope="module")
-def clustered():
-    """N = 2e4 Plummer sphere (a = 1, truncated at 50 a): 20% 'gas' of mass m and eps 0.005,
-    80% 'dark matter' of mass 4 m and eps 0.01; the direct-summation field of every particle."""
-    n = 20000
+def two_species_plummer(n=20000):
+    """(pos, mass, eps): a Plummer sphere (a = 1, truncated at 50 a), 20% 'gas' of mass m and
+    eps 0.005, 80% 'dark matter' of mass 4 m and eps 0.01 (total mass 1)."""
     rng = np.random.default_rng(11)
     pos = plummer(n, 12, rmax=50.0)
     gas = rng.random(n) < 0.2
     mass = np.where(gas, 1.0, 4.0)
-    mass /= mass.sum()
-    eps = np.where(gas, 0.005, 0.01)
+    return pos, mass / mass.sum(), np.where(gas, 0.005, 0.01)
+
+
+@pytest.fixture(scope="module")
+def clustered():
+    """The N = 2e4 two-species Plummer sphere and the direct-summation field of every particle."""
+    pos, mass, eps = two_species_plummer()
     acc, phi = direct_summation(pos, mass, eps)
     tree = GravityTree()
     tree.build(pos, mass, eps)

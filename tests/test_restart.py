@@ -1,6 +1,7 @@
 """Checkpoint/restart: a run killed after a snapshot and started again ends bit-identical to one
 run straight through (every snapshot is a complete synchronised state)."""
 import numpy as np
+import pandas as pd
 import pytest
 
 from solver import integrate, io
@@ -10,6 +11,9 @@ from tests.conftest import read
 
 PARAMS = dict(setup="sedov", resolution=12, t_end=0.01, output_times=[0.0025, 0.005, 0.01],
               n_diagnostics=8)
+
+
+WALL_CLOCK_COLUMNS = ("wall_seconds", "wall_left_seconds", "us_per_update")
 
 
 class Killed(Exception):
@@ -38,12 +42,12 @@ def test_restart_is_bit_identical(tmp_path, monkeypatch):
     for key in ("Coordinates", "Velocities", "InternalEnergy", "Density", "SmoothingLength",
                 "AlphaAV", "ParticleIDs"):
         assert np.array_equal(a[key], b[key]), key
-    da = (tmp_path / "straight" / "diagnostics.csv").read_text()
-    db = (tmp_path / "resumed" / "diagnostics.csv").read_text()
-    strip = [",".join(line.split(",")[:-1]) for line in da.splitlines()]  # drop wall_seconds
-    assert strip == [",".join(line.split(",")[:-1]) for line in db.splitlines()]
-    wall = [float(line.split(",")[-1]) for line in db.splitlines()[1:]]
-    assert wall == sorted(wall)  # a resumed run's wall time counts on from the killed one's
+    da = pd.read_csv(tmp_path / "straight" / "diagnostics.csv")
+    db = pd.read_csv(tmp_path / "resumed" / "diagnostics.csv")
+    timed = [c for c in WALL_CLOCK_COLUMNS if c in da]
+    pd.testing.assert_frame_equal(da.drop(columns=timed), db.drop(columns=timed))
+    wall = db["wall_seconds"].to_numpy()
+    assert np.all(np.diff(wall) >= 0)  # a resumed run's wall time counts on from the killed one's
 
 
 def test_resume_refuses_other_parameters(tmp_path):

@@ -16,7 +16,7 @@ from solver.gravity import (GravityTree, _short_pair, direct_summation, long_ran
 from solver.pm import MeshGravity
 from solver.setups import resolve
 from solver.units import COSMO
-from tests.test_gravity import plummer, rel_err
+from tests.test_gravity import plummer, rel_err, two_species_plummer
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -115,13 +115,7 @@ def test_treepm_on_clustered_matter():
     """The two-species Plummer sphere of test_gravity (N = 2e4): rms relative force error below
     1e-3 at the default relative tolerance (measured 6.5e-4; the mesh holds the whole sphere
     within a few r_s, so this is the short-range walk's accuracy)."""
-    n = 20000
-    rng = np.random.default_rng(11)
-    pos = plummer(n, 12, rmax=50.0)
-    gas = rng.random(n) < 0.2
-    mass = np.where(gas, 1.0, 4.0)
-    mass /= mass.sum()
-    eps = np.where(gas, 0.005, 0.01)
+    pos, mass, eps = two_species_plummer()
     ref, _ = direct_summation(pos, mass, eps)
     acc = treepm_field(pos, mass, eps, 1.0)
     assert np.sqrt(np.mean(rel_err(acc, ref) ** 2)) < 1e-3

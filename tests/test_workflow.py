@@ -218,8 +218,9 @@ def test_a_killed_run_resumes_from_its_last_snapshot(tmp_path):
     run = snakemake(work, target, "--cores", "1", "--config", "scale=ci")
     assert run.returncode == 0, run.stderr[-3000:]
     assert "resuming from" in (folder / "run.log").read_text()
-    pd.testing.assert_frame_equal(pd.read_csv(folder / "diagnostics.csv").drop(
-        columns="wall_seconds"), before.drop(columns="wall_seconds"))
+    timed = [c for c in ("wall_seconds", "wall_left_seconds", "us_per_update") if c in before]
+    pd.testing.assert_frame_equal(pd.read_csv(folder / "diagnostics.csv").drop(columns=timed),
+                                  before.drop(columns=timed))
     assert not (folder / "work").exists()
     # a work folder of other inputs is not resumed
     (folder / "work").mkdir()
