@@ -1,6 +1,7 @@
 """Paper-scale cost projection: the CPU time per particle update of a cosmological TreePM + SPMHD
-step measured at three particle numbers spanning 10x, fitted as a + b ln N, and the CPU-hours it
-projects for the paper-scale parent, standard and high runs.
+step measured at three particle numbers spanning 10x, fitted as a + b ln N (flat at the largest run's
+cost if the fit falls with N), and the CPU-hours it projects for the paper-scale parent,
+standard and high runs.
 
     python benchmarks/bench_cost_projection.py [--threads 2]
 
@@ -12,7 +13,7 @@ across. CPU time counts every thread (process_time). The projection multiplies, 
         for a zoom the parent cells of the refinement regions scaled from the laptop zoom's
         (results/laptop/ics/halo.json mask_cells; the same comoving regions hold 64x as many
         cells of the paper's 200 Mpc/h / 256^3 grid as of the laptop's 100 Mpc/h / 32^3),
-        refined 8x and 64x (high: 512x), gas beside the finest dark matter;
+        refined to 8x and 64x lower masses (high: 512x), gas beside the finest dark matter;
     updates per particle of the laptop runs of the same kind (their diagnostics.csv: the parent
         and check runs in results/laptop/ics, the cluster runs in results/laptop/cosmo), which
         the paper's runs share (the same timestep criteria, ln a range and max step);
@@ -75,9 +76,9 @@ def paper_particles():
     scale = (cfg["n_parent"] / cfg["box_mpc_h"] / (lap["n_parent"] / lap["box_mpc_h"])) ** 3
     outer, inner = outer * scale, inner * scale
     counts = {}
-    for res, (f1, f2) in cfg["factors"].items():
+    for res, (f1, f2) in cfg["factors"].items():  # refinement factors of the parent spacing
         level1 = (outer - inner) * f1 ** 3
-        finest = inner * (f1 * f2) ** 3
+        finest = inner * f2 ** 3
         counts[res] = int(parent - outer + level1 + 2 * finest)
     return parent, counts["standard"], counts["high"]
 
@@ -93,6 +94,8 @@ def main():
     for n, us in points:
         print(f"  N = {n:7d}  {us:6.2f} us")
     b, a0 = np.polyfit(np.log([p[0] for p in points]), [p[1] for p in points], 1)
+    if b < 0:  # per-step overheads dominate the smallest run: the largest one's cost, flat
+        b, a0 = 0.0, points[-1][1]
     runs = {"parent": (LAPTOP / "ics/parent/run", 0),
             "standard": (LAPTOP / "cosmo/standard/cleaned", 1),
             "high": (LAPTOP / "cosmo/high/cleaned", 2)}
