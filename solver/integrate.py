@@ -302,9 +302,9 @@ class Simulation:
         """Stop at once if the step left a non-finite value: positions (all particles drift),
         or the evolved and derived fields of the particles just updated (gas fields of gas)."""
         s = self.state
+        gas = targets[targets < s.n_gas]
         for name in FINITE_FIELDS:
-            idx = slice(None) if name == "pos" else targets if name == "vel" else \
-                targets[targets < s.n_gas]
+            idx = slice(None) if name == "pos" else targets if name == "vel" else gas
             bad = ~np.isfinite(s.arrays[name][idx])
             if bad.any():
                 i = np.arange(s.n)[idx][np.flatnonzero(bad.reshape(bad.shape[0], -1).any(1))[0]]

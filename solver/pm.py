@@ -1,27 +1,27 @@
 """The long-range half of TreePM gravity for isolated domains: a particle mesh with zero padding
-(Hockney & Eastwood 1988, ch. 6; GADGET-2's non-periodic PM, Springel 2005, sec. 3).
+(Hockney & Eastwood 1988, ch. 5-6; GADGET-2's non-periodic PM, Springel 2005, sec. 3).
 
 Split. The Newtonian potential -G m/r of a pair is split at the scale r_s into
-    long  -G m erf(r / 2 r_s) / r        (smooth: its Fourier transform is exp(-k^2 r_s^2) 4 pi/k^2)
-    short -G m erfc(r / 2 r_s) / r       (negligible beyond a few r_s: solver/gravity.py's walk)
-The long part is computed here on a cubic mesh of n^3 cells around all the particles: mass assignment with
-the cubic B-spline (PCS, Hockney & Eastwood's fourth order), convolution with the long-range kernel sampled on the (2n)^3 zero-padded
-mesh (isolated boundaries: no periodic images; the padding makes the cyclic convolution exact
-on the n^3 cells), both assignment windows divided out in k-space (GADGET-2's deconvolution),
-a six-point finite-difference gradient and PCS interpolation back to the particles (the same
-stencil as the assignment, so a particle exerts no net force on itself by symmetry).
-r_s = SMOOTHING = 1.5 cells. PCS rather than GADGET-2's CIC (and r_s = 1.25 cells, four-point
-differences): initial
-conditions are lattices, and CIC aliases a lattice whose spacing is near the cell size into
-spurious long-range forces (a radial bias of 1e-3 on a lattice sphere that PCS brings to
-1e-5; benchmarks/bench_treepm.py).
+    long  -G m erf(r / 2 r_s) / r    (smooth: its Fourier transform is exp(-k^2 r_s^2) 4 pi / k^2)
+    short -G m erfc(r / 2 r_s) / r   (negligible beyond a few r_s: solver/gravity.py's walk)
+The long part is computed here on a cubic mesh of n^3 cells placed around all the particles at
+every call (MARGIN empty cells each side, so it follows an expanding or collapsing domain):
+    assignment   the cubic B-spline (PCS, Hockney & Eastwood's fourth order), 4^3 cells
+    convolution  with the long-range kernel sampled on the (2n)^3 zero-padded mesh (isolated
+                 boundaries: the padding makes the cyclic convolution exact on the n^3 cells),
+                 the squared assignment window divided out in k-space (GADGET-2's deconvolution)
+    gradient     six-point centred differences (error (k dx)^6 / 140)
+    interpolation PCS again (the assignment's stencil: no net self-force, by symmetry)
+with r_s = SMOOTHING = 1.5 cells. Choices against GADGET-2's (CIC, four-point differences,
+1.25 cells), measured (benchmarks/GRAVITY.md): CIC aliases a lattice whose spacing is near the
+cell size into spurious long-range forces (radial biases of 5e-4 to 1e-3 on a lattice sphere,
+PCS 1e-5), and four-point differences at 1.25 cells left 3.8e-3 of the long-range force on the
+laptop zoom at z = 0 (this: 3.6e-4).
 
 Why: on the nearly homogeneous matter of cosmological initial conditions the force on a particle
 is the small residue of large cancelling contributions, and a tree's truncation errors bias that
-residue (a radial bias, the same for lattices and random points, which a shifted tree does not
-remove). The mesh convolves the density exactly, so the homogeneous background costs nothing in
-accuracy, and the tree sums only the short-range part within a few r_s, where the residue is
-not small. benchmarks/bench_treepm.py has the measured errors and costs.
+residue (solver/gravity.py). The mesh convolves the density exactly, so the homogeneous
+background costs no accuracy, and the tree sums only the short range.
 
 Written here: no maintained Python package does non-periodic PM with a custom split kernel
 (pmwd and nbodykit are periodic; pyfftw would add a compiled dependency for no gain over

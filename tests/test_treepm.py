@@ -160,10 +160,11 @@ def test_treepm_removes_the_homogeneous_bias(homogeneous):
 
 
 def cosmological_run_gravity():
-    """The gravity parameters of every cosmological run the scale files configure: the parent
+    """The gravity parameters of every cosmological run the scale files configure (the parent
     run, the DM-only check and the cluster runs of each resolution, resolved over the
-    cosmological_ics setup's defaults (what the run will use)."""
-    runs = []
+    cosmological_ics setup's defaults: what the runs will use), once per distinct setting, with
+    the names of the runs that use it."""
+    runs = {}
     for scale in sorted((ROOT / "config" / "scales").glob("*.yaml")):
         cfg = yaml.safe_load(scale.read_text())
         entries = {"zoom parent": cfg["zoom"]["parent"]["params"],
@@ -172,8 +173,9 @@ def cosmological_run_gravity():
             entries[f"cosmo {res}"] = {**cfg["cosmo"]["params"], **spec.get("params", {})}
         for name, params in entries.items():
             p, _ = resolve({"setup": "cosmological_ics", "ics_file": "unused.h5", **params})
-            runs.append((f"{scale.stem}: {name}", {k: p[k] for k in GRAVITY_KEYS}))
-    return runs
+            gravity = tuple((k, p[k]) for k in GRAVITY_KEYS)
+            runs.setdefault(gravity, []).append(f"{scale.stem} {name}")
+    return [(", ".join(names), dict(gravity)) for gravity, names in runs.items()]
 
 
 GRAVITY_KEYS = ("pm_mesh", "opening_criterion", "opening_angle", "opening_alpha", "quadrupole")
@@ -196,7 +198,8 @@ def sphere_bias(pos, mass, eps, ref, g):
     return radial_bias(pos, acc, ref)
 
 
-@pytest.mark.parametrize("run, gravity", cosmological_run_gravity(), ids=lambda x: str(x))
+@pytest.mark.parametrize("run, gravity", cosmological_run_gravity(),
+                         ids=[names for names, _ in cosmological_run_gravity()])
 def test_every_cosmological_run_is_unbiased(homogeneous, run, gravity):
     """No scale may run a cosmological simulation with gravity settings whose homogeneous-
     sphere bias exceeds 1e-4 (a scale lowers the resolution, never the accuracy)."""
