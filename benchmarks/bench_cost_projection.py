@@ -1,7 +1,7 @@
-"""Paper-scale cost projection: the CPU time per particle update of a cosmological TreePM + SPMHD
-step measured at three particle numbers spanning 10x, fitted as a + b ln N (flat at the largest run's
-cost if the fit falls with N), and the CPU-hours it projects for the paper-scale parent,
-standard and high runs.
+"""Paper-scale cost projection: the CPU time per particle update of a cosmological TreePM +
+SPMHD step measured at three particle numbers spanning 10x, fitted as a + b ln N (flat at the
+largest run's cost if the fit falls with N), and the CPU-hours it projects for the paper-scale
+parent, standard and high runs.
 
     python benchmarks/bench_cost_projection.py [--threads 2]
 

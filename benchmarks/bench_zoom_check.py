@@ -3,7 +3,7 @@ z = 60 to 0) with each gravity setting, back to back in one process: wall time o
 given, particle updates, microseconds per update, and the z = 0 halo (M200, r200, centre) of the
 finest dark matter, so that speed and result are read side by side.
 
-    python benchmarks/bench_zoom_check.py [--threads 2] [--settings treepm tree-relative tree-geometric]
+    python benchmarks/bench_zoom_check.py [--threads 2] [--settings treepm tree-relative ...]
 
 Settings: treepm (the defaults of the cosmological_ics setup: mesh 64, relative alpha 1e-3),
 tree-relative (no mesh, alpha 1e-4: what the tree alone needs for a homogeneous-sphere bias near

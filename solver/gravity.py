@@ -200,7 +200,8 @@ def _groups(ranks, gnode, gmax):
 def split_factors(u):
     """(f0, f1, f2, f3) at u = r / 2 r_s of the split of -1/r into erfc(u)/r (short range) and
     erf(u)/r (long range):
-        f0 = erfc u,  f1 = f0 + 2u e,  f2 = f1 + 4/3 u^3 e,  f3 = f2 + 8/15 u^5 e,  e = exp(-u^2)/sqrt pi
+        f0 = erfc u,  f1 = f0 + 2u e,  f2 = f1 + 4/3 u^3 e,  f3 = f2 + 8/15 u^5 e
+    with e = exp(-u^2) / sqrt pi,
     the factors of the Newtonian potential, force and quadrupole terms (1 at r << r_s; the
     radial derivatives phi'/r, (phi'/r)'/r, ((phi'/r)'/r)'/r of -f0/r are f1/r^3, -3 f2/r^5,
     15 f3/r^7). Branch-free arithmetic so that loops over targets vectorise (a table lookup or

@@ -94,7 +94,8 @@ COMMON = {
     "opening_alpha": Key(1e-3, "a number > 0 (relative criterion tolerance)",
                          number(0, lo_open=True)),
     "pm_mesh": Key(0, "0 (tree gravity) or an integer >= 16 (TreePM: cells a side of the "
-                   "long-range mesh, solver/pm.py)", lambda v: v == 0 or number(16, integer=True)(v)),
+                   "long-range mesh, solver/pm.py)",
+                   lambda v: v == 0 or number(16, integer=True)(v)),
     "eta_grav": Key(0.025, "a number in (0, 1] (dt = sqrt(2 eta eps / |a|))",
                     number(0, 1, lo_open=True)),
     # cosmological runs: timed by redshift (z_end set), physical coordinates, code units of
@@ -129,7 +130,8 @@ def validate(user, setup_keys, setup_defaults):
             continue
         if not key.check(p[k]):
             raise ParamError(f"parameter '{k}' = {p[k]!r} is not allowed: expected {key.allowed}")
-    for k in ("resolution", "seed", "threads", "n_diagnostics", "max_steps", "dimension", "pm_mesh"):
+    for k in ("resolution", "seed", "threads", "n_diagnostics", "max_steps", "dimension",
+              "pm_mesh"):
         p[k] = int(p[k])
     p["t_start"] = 0.0
     if p["z_end"] is not None:

@@ -47,7 +47,7 @@ def test_short_plus_long_is_the_softened_newtonian_pair(h):
         nfac, npot = spline_pair(r * r, h)
         assert fac + lfac == pytest.approx(nfac, rel=2e-7, abs=2e-7 / r ** 3)
         assert pot + lpot == pytest.approx(npot, rel=2e-7, abs=2e-7 / r)
-    # the long-range kernel's finite centre: force r / (6 sqrt(pi) r_s^3), potential 1/(sqrt(pi) r_s)
+    # the long-range kernel's finite centre: force r/(6 sqrt(pi) r_s^3), potential 1/(sqrt(pi) r_s)
     assert long_range_pair(1e-6, rs)[0] == pytest.approx(1 / (6 * math.sqrt(math.pi)), rel=1e-9)
     assert long_range_pair(0.0, rs)[1] == pytest.approx(1 / math.sqrt(math.pi), rel=1e-12)
     assert long_range_pair(0.0999, rs)[0] == pytest.approx(long_range_pair(0.1001, rs)[0],
