@@ -3,10 +3,11 @@
 
     python benchmarks/bench_sph.py [--threads 2] [--sizes 1e4 1e5 1e6] [--dims 2 3]
 
-Per step: sort (Morton build of a shuffled input), refit, neighbour lists, density (h solve),
-then for hydro the force loop, and for MHD (scheme tp13_cleaned: every MHD term on) also the field
-gradients, the resistivity switch and the MHD force loop. "step" is lists + density + forces, the
-cost the hydro/MHD comparison is about. Particles: in 3D a relaxed 16^3 periodic glass tiled to
+Per step: sort (Morton build of a shuffled input), refit, neighbour lists, density (h solve;
+for MHD with the field gradients in its last pass), for MHD (scheme tp13_cleaned: every MHD
+term on) the resistivity switch, then the force loop (hydro, and for MHD the MHD terms in the
+same loop). "step" is lists + density + switch + forces, the cost the hydro/MHD comparison is
+about. Particles: in 3D a relaxed 16^3 periodic glass tiled to
 the size (cached in benchmarks/cache/), 58 neighbours at hfact 1.2; in 2D a hexagonal lattice
 jittered by 5% of a spacing (about 18 neighbours). Random velocities and fields, so no loop is
 short-cut by zeros.
@@ -19,8 +20,8 @@ import numba
 import numpy as np
 
 from solver.density import LIST_PAD, solve_density
-from solver.hydro import hydro_force
-from solver.mhd import RESIST_ARTIFICIAL, field_gradients, mhd_force
+from solver.forces import sph_forces
+from solver.mhd import RESIST_ARTIFICIAL
 from solver.setups.glass import relax
 from solver.setups.lattice import hexagonal
 from solver.state import Box, State
@@ -92,24 +93,17 @@ def bench(ndim, n_target, mhd, repeat=3, seed=0):
         lists = timed("lists", lambda: tree.neighbours(targets, st.pos, radius))
         timed("density", lambda: solve_density(
             targets, *lists, st.pos, st.vel, st.mass, st.h, st.rho, st.omega, st.divv, radius,
-            st.frozen, box.size, box.periodic, ndim, HFACT, 1e-6))
+            st.frozen, box.size, box.periodic, ndim, HFACT, 1e-6, mhd, st.B, st.divB, curl,
+            gradb))
         if mhd:
-            def gradients():
-                field_gradients(targets, *lists, st.pos, st.mass, st.h, st.rho, st.omega, st.B,
-                                st.frozen, box.size, box.periodic, ndim, st.divB, curl, gradb)
-                update_resistivity_switch(targets, np.full(n, 1e-4), st.h, st.rho, st.B, st.divB,
-                                          curl, gradb, st.fast_speed(), st.alpha_B, TP13, 1.0)
-            timed("gradB", gradients)
-        timed("hydro", lambda: hydro_force(
+            timed("switch", lambda: update_resistivity_switch(
+                targets, np.full(n, 1e-4), st.h, st.rho, st.B, st.divB, curl, gradb, st.u,
+                st.B, st.gamma, st.alpha_B, TP13, 1.0))
+        timed("forces", lambda: sph_forces(
             targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega, st.alpha,
-            st.alpha_u, st.B, st.frozen, box.size, box.periodic, ndim, st.gamma, st.acc, st.dudt,
-            vsig, lap))
-        if mhd:
-            timed("mhd", lambda: mhd_force(
-                targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega, st.B,
-                st.psi, st.alpha_B, st.divB, st.divv, st.frozen, box.size, box.periodic, ndim,
-                st.gamma, RESIST_ARTIFICIAL, 0.0, True, 1.0, True, 1.0, st.acc, st.dudt, st.dBdt,
-                st.dpsidt))
+            st.alpha_u, st.B, st.psi, st.alpha_B, st.divB, st.divv, st.frozen, box.size,
+            box.periodic, ndim, st.gamma, mhd, RESIST_ARTIFICIAL, 0.0, True, 1.0, True, 1.0,
+            st.acc, st.dudt, vsig, lap, st.dBdt, st.dpsidt))
     us = {k: 1e6 * v / n for k, v in best.items()}
     us["step"] = sum(v for k, v in us.items() if k not in ("sort", "refit"))
     print(f"{ndim}D {'MHD  ' if mhd else 'hydro'} N = {n:8d}  list entries/particle = "

@@ -27,8 +27,8 @@ from . import gravity, io
 from .cosmology import Cosmology
 from .pm import MeshGravity
 from .density import LIST_PAD, density_pass
-from .hydro import hydro_force
-from .mhd import RESIST_ARTIFICIAL, RESIST_NONE, RESIST_PHYSICAL, field_gradients, mhd_force
+from .forces import sph_forces
+from .mhd import RESIST_ARTIFICIAL, RESIST_NONE, RESIST_PHYSICAL
 from .schemes import RESISTIVITY_CODE, SCHEMES
 from .switches import update_resistivity_switch, update_switches
 from .timestep import TICK_BITS, drift, kick, new_steps, wake_neighbours
@@ -133,25 +133,22 @@ class Simulation:
         s = self.state
         p = self.p
         box = s.box
-        lists = density_pass(self.tree, s, targets, self.radius, p["hfact"], p["h_tolerance"])
+        curl = gradb = None
         if self.mhd:
             curl = np.empty((s.n_gas, 3))
             gradb = np.empty(s.n_gas)
-            field_gradients(targets, *lists, s.pos, s.mass, s.h, s.rho, s.omega, s.B_pred,
-                            s.frozen, box.size, box.periodic, box.ndim, s.divB, curl, gradb)
+        lists = density_pass(self.tree, s, targets, self.radius, p["hfact"], p["h_tolerance"],
+                             curl, gradb)
+        if self.mhd:
             if self.switch:
                 update_resistivity_switch(targets, s.ti_step[targets] * self.dt_tick, s.h, s.rho,
-                                          s.B_pred, s.divB, curl, gradb, s.fast_speed(),
+                                          s.B_pred, s.divB, curl, gradb, s.u, s.B, s.gamma,
                                           s.alpha_B, self.switch, p["alpha_B_max"])
-        hydro_force(targets, *lists, s.pos, s.vel_pred, s.mass, s.u_pred, s.h, s.rho, s.omega,
-                    s.alpha, s.alpha_u, s.B_pred, s.frozen, box.size, box.periodic, box.ndim,
-                    s.gamma, s.acc, s.dudt, vsig, lap_u)
-        if self.mhd:
-            mhd_force(targets, *lists, s.pos, s.vel_pred, s.mass, s.u_pred, s.h, s.rho, s.omega,
-                      s.B_pred, s.psi_pred, s.alpha_B, s.divB, s.divv, s.frozen, box.size,
-                      box.periodic, box.ndim, s.gamma, self.resistivity,
-                      p["eta"] or 0.0, self.cleaning, p["sigma"], p["psi_divv_term"],
-                      p["beta_borve"], s.acc, s.dudt, s.dBdt, s.dpsidt)
+        sph_forces(targets, *lists, s.pos, s.vel_pred, s.mass, s.u_pred, s.h, s.rho, s.omega,
+                   s.alpha, s.alpha_u, s.B_pred, s.psi_pred, s.alpha_B, s.divB, s.divv, s.frozen,
+                   box.size, box.periodic, box.ndim, s.gamma, self.mhd, self.resistivity,
+                   p["eta"] or 0.0, self.cleaning, p["sigma"], p["psi_divv_term"],
+                   p["beta_borve"], s.acc, s.dudt, vsig, lap_u, s.dBdt, s.dpsidt)
         return lists
 
     def _gravity(self, targets):

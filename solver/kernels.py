@@ -62,7 +62,13 @@ def kernel_w(r, h, ndim):
 @njit(cache=True, inline="always")
 def kernel_f(r, h, ndim):
     """F(r, h) = dW/dr (<= 0); grad_i W_ij = rhat_ij F."""
-    return sigma_d(ndim) / (hpow(h, ndim) * h) * df_kernel(r / h)
+    return kernel_f_hinv(r, 1.0 / h, ndim)
+
+
+@njit(cache=True, inline="always")
+def kernel_f_hinv(r, hinv, ndim):
+    """F(r, h) from 1/h: the pair loops take 1/h_i once per particle and no division per pair."""
+    return sigma_d(ndim) * hpow(hinv, ndim) * hinv * df_kernel(r * hinv)
 
 
 @njit(cache=True, inline="always")

@@ -3,7 +3,8 @@
 Units mu0 = 1 (magnetic pressure B^2/2). With G_i = grad_i W_ij(h_i)/Omega_i = rhat F_i/Omega_i
 (kernels.py; notes/spmhd-methods.md sec. 0-6), for an active particle i:
 
-Gradients (difference operator, h_i; the paper's eq. 2):
+Gradients (difference operator, h_i; the paper's eq. 2; computed in density.solve_density's last
+pass, which visits the same pairs):
     (d_b B^a)_i = -1/(Omega_i rho_i) sum_j m_j (B_i - B_j)^a dW_ij(h_i)/dx^b,
     div B = trace, curl B from the antisymmetric part, |grad B| = Frobenius norm (eq. 3).
 Force (conservative stress tensor S^ab = -B^2/2 delta^ab + B^a B^b; Price 2012 eq. 111) with the
@@ -21,148 +22,50 @@ F_j/(Omega_j rho_j^2)]/r:  D_i = rho_i eta sum_j m_j B_ij K,  du_i/dt += -eta/2 
 Hyperbolic cleaning (Tricco & Price 2012; the paper's eqs 4-7), v_M = sqrt(c^2 + v_A^2):
     (grad psi)^S_i = rho_i sum_j m_j [psi_i G_i/rho_i^2 + psi_j G_j/rho_j^2],
     dpsi_i/dt = -v_M^2 (div B)_i - sigma v_M psi_i/h_i - psi_i (div v)_i/2.
+The pair terms are ``mhd_pair``; the loop over pairs that calls it with the hydro terms is
+forces.sph_forces.
 """
-import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from .hydro import fast_speed
-from .kernels import kernel_f
-from .tree import CHUNK, min_image
 
 RESIST_NONE, RESIST_ARTIFICIAL, RESIST_PHYSICAL = 0, 1, 2
 
 
-@njit(cache=True, parallel=True)
-def field_gradients(targets, offsets, counts, nbrs, pos, mass, h, rho, omega, B, frozen, size,
-                    periodic, ndim, divB, curlB, gradB_norm):
-    """div B, curl B and |grad B| of the targets (difference operator, eqs 2-3)."""
-    nt = targets.shape[0]
-    nchunk = (nt + CHUNK - 1) // CHUNK
-    for c in prange(nchunk):
-        g = np.empty((3, 3))
-        dx = np.empty(3)
-        for t in range(c * CHUNK, min(nt, (c + 1) * CHUNK)):
-            i = targets[t]
-            g[:] = 0.0
-            hi = h[i]
-            for a in range(offsets[t], offsets[t] + counts[t]):
-                j = nbrs[a]
-                r2 = 0.0
-                for k in range(3):
-                    dx[k] = min_image(pos[i, k] - pos[j, k], size[k], periodic[k])
-                    r2 += dx[k] * dx[k]
-                if r2 >= 4.0 * hi * hi or r2 == 0.0:
-                    continue
-                r = np.sqrt(r2)
-                f = mass[j] * kernel_f(r, hi, ndim) / r
-                for k in range(3):
-                    db = B[i, k] - B[j, k]
-                    for l in range(3):
-                        g[k, l] += db * dx[l] * f
-            g *= -1.0 / (omega[i] * rho[i])
-            divB[i] = g[0, 0] + g[1, 1] + g[2, 2]
-            curlB[i, 0] = g[2, 1] - g[1, 2]
-            curlB[i, 1] = g[0, 2] - g[2, 0]
-            curlB[i, 2] = g[1, 0] - g[0, 1]
-            gradB_norm[i] = np.sqrt(np.sum(g * g))
-
-
-@njit(cache=True, parallel=True)
-def mhd_force(targets, offsets, counts, nbrs, pos, vel, mass, u, h, rho, omega, B, psi, alpha_B,
-              divB, divv, frozen, size, periodic, ndim, gamma, resistivity, eta, cleaning, sigma,
-              psi_divv, beta_borve, acc, dudt, dBdt, dpsidt):
-    """Adds the magnetic force and resistive heating to acc, dudt; sets dB/dt and dpsi/dt."""
-    gm1 = gamma - 1.0
-    nt = targets.shape[0]
-    for c in prange((nt + CHUNK - 1) // CHUNK):
-        ai = np.empty(3)
-        dbi = np.empty(3)
-        e = np.empty(3)
-        for t in range(c * CHUNK, min(nt, (c + 1) * CHUNK)):
-            _mhd_one(targets[t], offsets[t], counts[t], nbrs, pos, vel, mass, u, h, rho, omega,
-                     B, psi, alpha_B, divB, divv, frozen, size, periodic, ndim, gamma, gm1,
-                     resistivity, eta, cleaning, sigma, psi_divv, beta_borve, acc, dudt, dBdt,
-                     dpsidt, ai, dbi, e)
-
-
-@njit(cache=True)
-def _mhd_one(i, off, cnt, nbrs, pos, vel, mass, u, h, rho, omega, B, psi, alpha_B, divB, divv,
-             frozen, size, periodic, ndim, gamma, gm1, resistivity, eta, cleaning, sigma,
-             psi_divv, beta_borve, acc, dudt, dBdt, dpsidt, ai, dbi, e):
-    if frozen[i]:
-        for k in range(3):
-            dBdt[i, k] = 0.0
-        dpsidt[i] = 0.0
-        return
-    hi = h[i]
-    rhoi = rho[i]
-    omi = omega[i]
-    c2i = gamma * gm1 * max(u[i], 0.0)
-    b2i = B[i, 0] ** 2 + B[i, 1] ** 2 + B[i, 2] ** 2
-    ai[:] = 0.0
-    dbi[:] = 0.0
-    borve = 0.0
+@njit(cache=True, error_model="numpy")
+def mhd_pair(mj, ex, ey, ez, w, dvx, dvy, dvz, bix, biy, biz, bjx, bjy, bjz, b2i, b2j, bie, bje,
+             fi, fj, gi, gj, rhoi, oi, rhobar_inv, rinv, vfi, vfj, alpha_B_ij, resistivity, eta,
+             cleaning, psi_i, psi_j):
+    """One neighbour's terms of the equations above, with gi = F_i/(Omega_i rho_i^2) and gj:
+    returns (a_x, a_y, a_z, borve, dB_x, dB_y, dB_z, du): the stress-tensor force, the pair's
+    term of (div B)^S_i/rho_i (the Borve correction is -beta_hat B_i times its sum), dB_i/dt
+    (induction, resistivity, cleaning) and the resistive heating."""
+    si = -0.5 * b2i * gi
+    sj = -0.5 * b2j * gj
+    ax = mj * ((bix * bie * gi + si * ex) + (bjx * bje * gj + sj * ex))
+    ay = mj * ((biy * bie * gi + si * ey) + (bjy * bje * gj + sj * ey))
+    az = mj * ((biz * bie * gi + si * ez) + (bjz * bje * gj + sj * ez))
+    borve = mj * (bie * gi + bje * gj)
+    f_ind = -mj * fi * oi  # oi = 1/(Omega_i rho_i)
+    dbx = f_ind * (dvx * bie - bix * w)
+    dby = f_ind * (dvy * bie - biy * w)
+    dbz = f_ind * (dvz * bie - biz * w)
     du = 0.0
-    for a in range(off, off + cnt):
-        j = nbrs[a]
-        hj = h[j]
-        r2 = 0.0
-        for k in range(3):
-            e[k] = min_image(pos[i, k] - pos[j, k], size[k], periodic[k])
-            r2 += e[k] * e[k]
-        rmax = 2.0 * max(hi, hj)
-        if r2 >= rmax * rmax or r2 == 0.0:
-            continue
-        r = np.sqrt(r2)
-        e /= r
-        fi = kernel_f(r, hi, ndim)
-        fj = kernel_f(r, hj, ndim)
-        mj = mass[j]
-        rhoj = rho[j]
-        gi = fi / (omi * rhoi * rhoi)
-        gj = fj / (omega[j] * rhoj * rhoj)
-        bie = B[i, 0] * e[0] + B[i, 1] * e[1] + B[i, 2] * e[2]
-        bje = B[j, 0] * e[0] + B[j, 1] * e[1] + B[j, 2] * e[2]
-        b2j = B[j, 0] ** 2 + B[j, 1] ** 2 + B[j, 2] ** 2
-        w = 0.0
-        for k in range(3):
-            w += (vel[i, k] - vel[j, k]) * e[k]
-        for k in range(3):
-            ai[k] += mj * ((B[i, k] * bie - 0.5 * b2i * e[k]) * gi +
-                           (B[j, k] * bje - 0.5 * b2j * e[k]) * gj)
-        borve += mj * (bie * gi + bje * gj)
-        # induction, gather (h_i) part
-        f_ind = -mj * fi / (omi * rhoi)
-        for k in range(3):
-            dbi[k] += f_ind * ((vel[i, k] - vel[j, k]) * bie - B[i, k] * w)
-        if resistivity != RESIST_NONE:
-            db2 = 0.0
-            for k in range(3):
-                db2 += (B[i, k] - B[j, k]) ** 2
-            if resistivity == RESIST_ARTIFICIAL:
-                c2j = gamma * gm1 * max(u[j], 0.0)
-                vsig = max(0.5 * (fast_speed(c2i, b2i, bie, rhoi) +
-                                  fast_speed(c2j, b2j, bje, rhoj)) - 1.5 * w, 0.0)
-                rhobar = 0.5 * (rhoi + rhoj)
-                q = mj * 0.5 * (alpha_B[i] + alpha_B[j]) * vsig * 0.5 * (fi + fj) \
-                    / (rhobar * rhobar)
-            else:
-                q = mj * eta * (fi / (omi * rhoi * rhoi) + fj / (omega[j] * rhoj * rhoj)) / r
-            for k in range(3):
-                dbi[k] += rhoi * q * (B[i, k] - B[j, k])
-            du -= 0.5 * q * db2
-        if cleaning:
-            gp = rhoi * mj * (psi[i] * gi + psi[j] * gj)
-            for k in range(3):
-                dbi[k] -= gp * e[k]
-    for k in range(3):
-        acc[i, k] += ai[k] - beta_borve * B[i, k] * borve
-        dBdt[i, k] = dbi[k]
-    dudt[i] += du
+    if resistivity != RESIST_NONE:
+        if resistivity == RESIST_ARTIFICIAL:
+            vsig = max(0.5 * (vfi + vfj) - 1.5 * w, 0.0)
+            q = mj * alpha_B_ij * vsig * 0.5 * (fi + fj) * rhobar_inv * rhobar_inv
+        else:
+            q = mj * eta * (gi + gj) * rinv
+        ddx = bix - bjx
+        ddy = biy - bjy
+        ddz = biz - bjz
+        dbx += rhoi * q * ddx
+        dby += rhoi * q * ddy
+        dbz += rhoi * q * ddz
+        du -= 0.5 * q * (ddx * ddx + ddy * ddy + ddz * ddz)
     if cleaning:
-        vm = np.sqrt(c2i + b2i / rhoi)
-        dpsidt[i] = -vm * vm * divB[i] - sigma * vm * psi[i] / hi
-        if psi_divv:
-            dpsidt[i] -= 0.5 * psi[i] * divv[i]
-    else:
-        dpsidt[i] = 0.0
+        gp = rhoi * mj * (psi_i * gi + psi_j * gj)
+        dbx -= gp * ex
+        dby -= gp * ey
+        dbz -= gp * ez
+    return ax, ay, az, borve, dbx, dby, dbz, du

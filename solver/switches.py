@@ -48,8 +48,10 @@ def update_switches(targets, dt, h, u, divv, lap_u, alpha, alpha_u, frozen, gamm
 
 
 @njit(cache=True, parallel=True)
-def update_resistivity_switch(targets, dt, h, rho, B, divB, curlB, gradB_norm, vm, alpha_B,
-                              switch, alpha_B_max):
+def update_resistivity_switch(targets, dt, h, rho, B, divB, curlB, gradB_norm, u, B_vm, gamma,
+                              alpha_B, switch, alpha_B_max):
+    """alpha_B of the targets; v_M = sqrt(c^2 + |B_vm|^2/rho) (State.fast_speed's, taken here
+    for the targets alone: at 1% active a fast speed of every particle was O(N) per step)."""
     for t in prange(targets.shape[0]):
         i = targets[t]
         b = np.sqrt(B[i, 0] ** 2 + B[i, 1] ** 2 + B[i, 2] ** 2)
@@ -63,7 +65,9 @@ def update_resistivity_switch(targets, dt, h, rho, B, divB, curlB, gradB_norm, v
         else:
             curl = np.sqrt(curlB[i, 0] ** 2 + curlB[i, 1] ** 2 + curlB[i, 2] ** 2)
             source = max(curl, abs(divB[i])) / np.sqrt(rho[i])
-            inv_tau = DECAY_C * vm[i] / h[i]
+            vm = np.sqrt(gamma * (gamma - 1.0) * max(u[i], 0.0) + (
+                B_vm[i, 0] ** 2 + B_vm[i, 1] ** 2 + B_vm[i, 2] ** 2) / rho[i])
+            inv_tau = DECAY_C * vm / h[i]
             a = alpha_B[i]
             if inv_tau > 0.0:
                 eq = source / inv_tau

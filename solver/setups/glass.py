@@ -4,7 +4,7 @@ as GADGET's glass files are made), x += a dt^2/2, dt = 0.3 h/c."""
 import numpy as np
 
 from ..density import LIST_PAD, density_pass
-from ..hydro import hydro_force
+from ..forces import sph_forces
 from ..state import Box, State
 from ..tree import Tree
 
@@ -29,9 +29,10 @@ def relax(n, ndim, steps=60, seed=0, hfact=1.2, step_factor=0.2):
         radius = 2.0 * LIST_PAD * st.h
         tree.refit(st.pos, radius)
         lists = density_pass(tree, st, targets, radius, hfact, 1e-6)
-        hydro_force(targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega,
-                    st.alpha, st.alpha_u, st.B, st.frozen, box.size, box.periodic, ndim, st.gamma,
-                    st.acc, st.dudt, scratch, scratch)
+        sph_forces(targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega,
+                   st.alpha, st.alpha_u, st.B, st.psi, st.alpha_B, st.divB, st.divv, st.frozen,
+                   box.size, box.periodic, ndim, st.gamma, False, 0, 0.0, False, 1.0, False, 0.0,
+                   st.acc, st.dudt, scratch, scratch, st.dBdt, st.dpsidt)
         st.pos += step_factor * st.acc * (st.h[:, None] / c) ** 2
     box.wrap(st.pos)
     return st.pos
