@@ -8,21 +8,23 @@ through the integrator as a run uses it, on the numba threads given (default 2).
 All-active steps: dt_max below the Courant step, so every particle is active on every one of
 ``--steps`` steps (after an untimed compile run). Prints microseconds of wall time per
 particle-step (the best of 2 runs), the split by stage (sort and refit of the tree, neighbour
-lists, density with its h solve, field gradients, resistivity switch, the force loop (hydro and MHD),
-timesteps with the limiter, and the rest: kicks, drifts, viscosity switches, bookkeeping) and
-the neighbour count (inside 2h) and list entries per particle.
+lists, density with its h solve and the field gradients, resistivity switch, the force loop
+(hydro and MHD), timesteps with the limiter, and the rest: kicks, drifts, viscosity switches,
+bookkeeping) and the neighbour count (inside 2h) and list entries per particle.
 
 ``--block``: the block-timestep case. A cylinder through the slab at the centre is heated
-(u x 256, so its steps are 16x shorter) to make a fraction of about 1% or 10% of the particles
-active on most substeps; prints, over the substeps with fewer than half the particles active,
-the mean active fraction and the wall time per active particle update, beside the all-active
-figure of the same run.
+(u x 256, so its steps are 16x shorter, and the limiter keeps its neighbours within 4x), and
+each substep of one heated cylinder's step is timed; prints the wall time per active particle
+update over the substeps with about 1% (0.5-2%) and 10% (5-20%) of the particles active, and
+its ratio to the all-active step (every substep's whole work: sort or refit, lists, forces,
+timesteps, kicks and the drift of every particle).
 """
 import argparse
 import time
 
 import numba
 import numpy as np
+from scipy.spatial import cKDTree
 
 from solver import density, integrate, tree
 from solver.integrate import Simulation
@@ -76,34 +78,47 @@ def all_active(resolution, scheme, steps, total):
     wall = time.perf_counter() - t0
     assert sim.n_updates == (steps + 1) * sim.state.n, "not every particle was active"
     s = sim.state
-    r = np.sqrt(np.sum((s.pos[:200, None, :] - s.pos[None, :, :]) ** 2, axis=-1))  # 200 samples
-    nb = np.mean(np.sum(r < 2.0 * s.h[:200, None], axis=1) - 1)
-    lists = sim.tree.neighbours(np.arange(200), s.pos, sim.radius)[1].mean()
+    sample = np.arange(0, s.n, 97)
+    tree = cKDTree(s.pos, boxsize=s.box.size)
+    nb = np.mean([len(tree.query_ball_point(s.pos[i], 2.0 * s.h[i])) - 1 for i in sample])
+    lists = sim.tree.neighbours(sample, s.pos, sim.radius)[1].mean()
     us = {k: 1e6 * v / sim.n_updates for k, v in total.items()}
     us["rest"] = 1e6 * wall / sim.n_updates - sum(us.values())
     return 1e6 * wall / sim.n_updates, us, s.n, nb, lists
 
 
 def block(resolution, scheme, hot_fraction):
+    """(active particles, wall time) of each substep of a run with a heated cylinder, and N."""
     sim = simulation(resolution, scheme, hot_fraction=hot_fraction)
     stamps = []
     forces = sim.forces
 
     def recorded(ti_now):
+        t0 = time.perf_counter()
         out = forces(ti_now)
-        stamps.append((time.perf_counter(), out[0].shape[0]))
+        stamps.append((t0, out[0].shape[0]))
         return out
     sim.forces = recorded
-    t_step = 4e-3 * 64 / resolution  # a few of the heated particles' steps
-    sim.advance_to(t_step)
+    sim.advance_to(4e-3 * 64 / resolution)  # a few of the heated particles' steps
     t = np.array([x[0] for x in stamps])
-    active = np.array([x[1] for x in stamps[1:]])  # the work between stamps k and k+1 is step k+1
-    dt = np.diff(t)
-    few = active < 0.5 * sim.state.n
-    full = ~few
-    per_few = 1e6 * dt[few].sum() / active[few].sum() if few.any() else np.nan
-    per_full = 1e6 * dt[full].sum() / active[full].sum() if full.any() else np.nan
-    return active[few].mean() / sim.state.n if few.any() else np.nan, per_few, per_full, few.sum()
+    active = np.array([x[1] for x in stamps[:-1]])  # from one step's forces to the next's
+    return active, np.diff(t), sim.state.n
+
+
+def block_costs(resolution, scheme):
+    """{case: (substeps, mean active fraction, wall us per active particle update)} over the
+    substeps with about 1% (0.5-2%) and 10% (5-20%) of the particles active, from runs with
+    heated cylinders of 0.05% and 2% of the area."""
+    runs = [block(resolution, scheme, f) for f in (5e-4, 0.02)]
+    active = np.concatenate([r[0] for r in runs])
+    dt = np.concatenate([r[1] for r in runs])
+    n = runs[0][2]
+    out = {}
+    for name, lo, hi in (("1%", 0.005, 0.02), ("10%", 0.05, 0.2)):
+        m = (active >= lo * n) & (active < hi * n)
+        out[name] = (m.sum(), active[m].mean() / n if m.any() else np.nan,
+                     1e6 * dt[m].sum() / active[m].sum() if m.any() else np.nan)
+    return out
 
 
 def main():
@@ -131,12 +146,10 @@ def main():
                   f"entries {lists:5.1f}  step {us:5.2f}  |  " +
                   "  ".join(f"{k} {v:4.2f}" for k, v in split.items()), flush=True)
             if a.block:
-                for f in (0.01, 0.1):
-                    frac, few, full, nsteps = block(n, scheme, f)
-                    print(f"    block steps, cylinder {f:4.0%} of the area: {nsteps} substeps "
-                          f"with {frac:5.1%} active on average: {few:5.2f} us per active "
-                          f"particle, {few / us:4.1f}x the all-active step ({full:5.2f} on this "
-                          "run's all-active steps)", flush=True)
+                for case, (nsub, frac, per) in block_costs(n, scheme).items():
+                    print(f"    block steps, {case:>3s} active: {nsub:2d} substeps with "
+                          f"{frac:5.1%} active on average, {per:5.2f} us per active particle update, "
+                          f"{per / us:4.1f}x the all-active step", flush=True)
 
 
 if __name__ == "__main__":

@@ -4,10 +4,11 @@
 One loop for both, as the pair interactions of SWIFT's schemes are called from one loop: the
 pair geometry, the kernel gradients F(r, h_i) and F(r, h_j), the velocity difference and the
 two fast speeds along rhat are computed once per pair and shared (the viscosity's and the
-resistivity's signal speeds are the same v_f). Two loops, one per physics, cost 2.3 + 3.2 us
-per particle-step on the 3D Orszag-Tang slab, against the one loop's figure in
-benchmarks/SPH.md. Per particle, 1/h_i, 1/rho_i and 1/(Omega_i rho_i) are taken once and the
-pair needs three divisions (1/r, 1/h_j, 1/(Omega_j rho_j)).
+resistivity's signal speeds are the same v_f). On the 3D Orszag-Tang slab the two loops, one
+per physics, cost 2.4 + 3.4 us per particle-step and this one 3.2 (benchmarks/SPH.md). Per
+target, 1/h_i, 1/rho_i and 1/(Omega_i rho_i) are taken once and a pair needs three divisions
+(1/r, 1/h_j, 1/(Omega_j rho_j)); precomputing those of every particle was slower, the loop
+being bound by the neighbours' loads.
 
 Returns through the arrays: acc (set), dudt (set), vsig_max (max_j v_sig, at least
 sqrt(c_i^2 + v_A,i^2)), lap_u, and with ``mhd`` dB/dt and dpsi/dt (set).

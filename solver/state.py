@@ -10,6 +10,7 @@ order), whose gas fields stay zero.
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit, prange
 
 FIELDS = {  # name: components (0 = scalar); the evolved and derived per-particle arrays
     "pos": 3, "vel": 3, "vel_pred": 3, "acc": 3,
@@ -44,9 +45,20 @@ class Box:
         return cls(ndim, lo3, size3, per)
 
     def wrap(self, pos):
-        for k in range(self.ndim):
-            if self.periodic[k]:
-                pos[:, k] = self.lo[k] + np.mod(pos[:, k] - self.lo[k], self.size[k])
+        """Periodic axes: positions outside [lo, lo + size) mapped back into it."""
+        _wrap(pos, self.lo, self.size, self.periodic)
+
+
+@njit(cache=True, parallel=True)
+def _wrap(pos, lo, size, periodic):
+    """Touches only the positions outside the box (a pass over every position with np.mod cost
+    5 ms a step at 1e5 particles, the largest O(N) term of a step with 1% active)."""
+    for i in prange(pos.shape[0]):
+        for k in range(3):
+            if periodic[k] and not lo[k] <= pos[i, k] < lo[k] + size[k]:
+                pos[i, k] = lo[k] + np.mod(pos[i, k] - lo[k], size[k])
+                if pos[i, k] >= lo[k] + size[k]:  # a tiny negative offset rounds up to size
+                    pos[i, k] = lo[k]
 
 
 @dataclass

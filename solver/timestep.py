@@ -70,6 +70,8 @@ def wake_neighbours(targets, offsets, counts, nbrs, slot, steps, ti_now, ti_begi
     """Saitoh-Makino wake-up of inactive neighbours; returns how many were woken."""
     n = ti_begin.shape[0]
     wake_end = np.full(n, -1, np.int64)
+    candidates = np.empty(counts.sum(), np.int64)  # the neighbours woken, each once
+    nc = 0
     for t in range(targets.shape[0]):
         s = steps[t]
         for a in range(offsets[t], offsets[t] + counts[t]):
@@ -78,9 +80,12 @@ def wake_neighbours(targets, offsets, counts, nbrs, slot, steps, ti_now, ti_begi
                 continue
             e = ti_now + s
             if e < ti_begin[j] + ti_step[j] and (wake_end[j] < 0 or e < wake_end[j]):
+                if wake_end[j] < 0:
+                    candidates[nc] = j
+                    nc += 1
                 wake_end[j] = e
     woken = 0
-    for j in range(n):
+    for j in candidates[:nc]:
         if wake_end[j] >= 0:
             new = wake_end[j] - ti_begin[j]
             corr = 0.5 * (new - ti_step[j]) * dt_tick

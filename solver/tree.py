@@ -1,4 +1,4 @@
-"""One spatial tree for neighbour search (and, later, gravity multipoles).
+"""One spatial tree for neighbour search (its nodes and refit also serve the gravity tree).
 
 A binary radix tree over particles sorted along a Morton (Z-order) curve (Karras 2012 style): a node
 covers a contiguous range of the sorted particles and splits at the highest bit in which the Morton
@@ -13,6 +13,14 @@ with a cheap refit between rebuilds under individual timesteps, and (iii) the sa
 gravity multipoles later; and the walk has to run inside numba-parallel loops.
 
 Periodic boxes use the minimum image; search radii must stay below half the box.
+
+Neighbour search (``Tree.neighbours``): the targets that share a leaf walk the tree once, for
+their bounding box (``_group_leaves``), and each then scans only the leaves that walk found
+(``_scan_leaves``, with the same per-leaf test as a walk of its own, so the lists are the ones a
+walk per target gives, in the same order). Node data are packed one cache line per node
+(``pack_nodes``). On the 3D Orszag-Tang slab (78 list entries per particle) this took the lists
+from 3.3 to 2.0 us per particle on 2 threads (benchmarks/SPH.md); a leaf of 12 particles is
+the fastest of 6, 8, 12, 16 and 24 there.
 """
 import numpy as np
 from numba import njit, prange
@@ -176,8 +184,9 @@ def _box_gap2(lo_a, hi_a, nodes, nd, size, periodic):
 @njit(cache=True, parallel=True)
 def pack_nodes(child, node_lo, node_hi, node_rmax, nodes):
     """nodes[nd] = (lo, hi, largest radius, child) of each node: one 64-byte record, so that a
-    walk's visit of a node is one cache line (the walk was bound by the latency of fetching
-    the four separate arrays: 90 ns a node visit against 15 ns packed, measured)."""
+    walk's visit of a node is one cache line. The walk is bound by the latency of its loads,
+    not by arithmetic: reading four separate arrays, a node visit cost 65 ns on the 3D
+    Orszag-Tang slab (200 visits per group walk)."""
     for nd in prange(child.shape[0]):
         for k in range(3):
             nodes[nd, k] = node_lo[nd, k]
