@@ -14,7 +14,7 @@ larger list is flagged and redone by the caller.
 import numpy as np
 from numba import njit, prange
 
-from .kernels import df_kernel, f_kernel, hpow, sigma_d
+from .kernels import df_kernel, dwdh_shape, f_kernel, hpow, sigma_d
 from .tree import CHUNK, min_image
 
 MAX_ITER = 60
@@ -62,9 +62,8 @@ def solve_density(targets, offsets, counts, nbrs, pos, vel, mass, h, rho, omega,
                     q = r[a] * hinv
                     if q < 2.0:
                         mj = mass[nb[a]]
-                        fq = f_kernel(q)
-                        s0 += mj * fq
-                        s1 += mj * (ndim * fq + q * df_kernel(q))
+                        s0 += mj * f_kernel(q)
+                        s1 += mj * dwdh_shape(q, ndim)
                 rs = sigma_d(ndim) * hpow(hinv, ndim) * s0
                 drs = -sigma_d(ndim) * hpow(hinv, ndim) * hinv * s1
                 rh = mi * hpow(hfact / hi, ndim)
@@ -99,9 +98,8 @@ def solve_density(targets, offsets, counts, nbrs, pos, vel, mass, h, rho, omega,
                 q = r[a] * hinv
                 if q < 2.0 and r[a] > 0.0:
                     j = nb[a]
-                    fq = f_kernel(q)
                     dfq = df_kernel(q)
-                    s1 += mass[j] * (ndim * fq + q * dfq)
+                    s1 += mass[j] * dwdh_shape(q, ndim)
                     vr = 0.0
                     for k in range(3):
                         d[k] = min_image(pos[i, k] - pos[j, k], size[k], periodic[k])

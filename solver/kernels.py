@@ -72,10 +72,15 @@ def kernel_f_hinv(r, hinv, ndim):
 
 
 @njit(cache=True, inline="always")
+def dwdh_shape(q, ndim):
+    """d f(q) + q f'(q): dW/dh = -sigma_d h^-(d+1) dwdh_shape(q)."""
+    return ndim * f_kernel(q) + q * df_kernel(q)
+
+
+@njit(cache=True, inline="always")
 def kernel_dwdh(r, h, ndim):
     """dW/dh at fixed r."""
-    q = r / h
-    return -sigma_d(ndim) / (hpow(h, ndim) * h) * (ndim * f_kernel(q) + q * df_kernel(q))
+    return -sigma_d(ndim) / (hpow(h, ndim) * h) * dwdh_shape(r / h, ndim)
 
 
 def expected_neighbours(hfact, ndim):

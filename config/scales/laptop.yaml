@@ -29,10 +29,10 @@ idealized:
     resources: {mem_mb: 2000, runtime: 60}
   # idealised MHD tests (Figs 1-4, A1), one run per scheme of the figures (MHD_FIGURES in
   # workflow/rules/common.smk); maps: pixels per side of the rendered maps (rule mhd_maps).
-  # Measured (standard scheme, 2 threads, on a shared 2-core machine at load 4-10, so wall times
-  # are pessimistic): Orszag-Tang 256 x 296 = 75776 particles, 3206 steps, 1.2e8 particle
-  # updates, 27 min wall / 16 min CPU; blast 256 x 296, 781 steps, 3.4e7 updates, 7.4 min wall /
-  # 3.7 min CPU (about 6-8 CPU microseconds per particle update). runtime has ~3x headroom.
+  # Measured (standard scheme, 2 threads): Orszag-Tang 256 x 296 = 75776 particles, 3214 steps,
+  # 1.2e8 particle updates, 6 min 49 s wall on a quiet machine (2026-12-17; benchmarks/SPH.md);
+  # blast 256 x 296, 781 steps, 3.4e7 updates, 7.4 min wall / 3.7 min CPU on a shared machine at
+  # load 4-10 (before the 1.4-2x faster pair loops). runtime has ample headroom.
   orszag_tang:
     params: {resolution: 256, t_end: 1.0, output_times: [0.5, 1.0]}
     threads: 2
