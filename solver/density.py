@@ -50,7 +50,7 @@ def solve_density(targets, offsets, counts, nbrs, pos, vel, mass, h, rho, omega,
                 r[a] = np.sqrt(r2)
             mi = mass[i]
             hmax = 0.5 * radius[i]
-            hi = min(h[i], hmax)
+            hi = h[i] if frozen[i] else min(h[i], hmax)
             h_lo = 0.0
             h_hi = np.inf
             ok = bool(frozen[i])  # a frozen particle keeps its h, rho and Omega

@@ -6,8 +6,8 @@ pair geometry, the kernel gradients F(r, h_i) and F(r, h_j), the velocity differ
 two fast speeds along rhat are computed once per pair and shared (the viscosity's and the
 resistivity's signal speeds are the same v_f). On the 3D Orszag-Tang slab the two loops, one
 per physics, cost 2.4 + 3.4 us per particle-step and this one 3.2 (benchmarks/SPH.md). Per
-target, 1/h_i, 1/rho_i and 1/(Omega_i rho_i) are taken once and a pair needs three divisions
-(1/r, 1/h_j, 1/(Omega_j rho_j)); precomputing those of every particle was slower, the loop
+target, 1/h_i, 1/rho_i and 1/(Omega_i rho_i) are taken once and a pair needs four divisions
+(1/r, 1/h_j, 1/(Omega_j rho_j), 2/(rho_i + rho_j)); precomputing those of every particle was slower, the loop
 being bound by the neighbours' loads.
 
 Returns through the arrays: acc (set), dudt (set), vsig_max (max_j v_sig, at least

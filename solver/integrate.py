@@ -35,7 +35,7 @@ from .timestep import TICK_BITS, drift, kick, new_steps, wake_neighbours
 from .tree import Tree
 from .units import COSMO
 
-REBUILD_EVERY = 8  # Morton re-sort at least every so many steps (a refit in between)
+REBUILD_EVERY = 8  # steps at least between Morton re-sorts while few are active (refits between)
 PROGRESS_SECONDS = 30.0  # wall time between progress lines
 FINITE_FIELDS = ("vel", "u", "B", "psi", "h", "rho", "pos")  # after every step, causes first
 
@@ -77,6 +77,7 @@ class Simulation:
         box = state.box
         self.tree = Tree(box.ndim, box.lo, box.size, box.periodic)
         self.steps_since_sort = REBUILD_EVERY
+        self.gas_updates_since_sort = 0.0
         self.n_steps = 0
         self.n_updates = 0
         self.n_updates_reported = 0
@@ -86,16 +87,29 @@ class Simulation:
     # -- forces -----------------------------------------------------------------------------
     def _sort_or_refit(self, fraction_active):
         """The SPH tree over the gas (particles [0, n_gas)): a Morton re-sort of the gas when many
-        are active or every REBUILD_EVERY steps, a refit in between."""
+        are active, or after REBUILD_EVERY steps once the gas updates since the last sort add
+        up to a quarter of the gas; a refit in between. A sort and the reordering of every
+        array cost as much as ~N/30 particle updates, so at 1% active a sort every 8 steps
+        was 15% of the step (benchmarks/SPH.md); counting updates keeps it a few per cent."""
         s = self.state
         s.box.wrap(s.pos)
         gas = s.gas
         self.radius = 2.0 * LIST_PAD * s.h[gas]
-        if fraction_active > 0.25 or self.steps_since_sort >= REBUILD_EVERY:
+        half = 0.5 * s.box.size[s.box.periodic]
+        if half.size and self.radius.max() >= half.min():
+            i = int(np.argmax(self.radius))
+            raise RunError(f"the neighbour radius 2 h {LIST_PAD} = {self.radius[i]:.4g} of particle "
+                           f"ID {s.ids[i]} reaches half the periodic box ({half.min():.4g}): the "
+                           "minimum image misses neighbours; use more particles across or a "
+                           "larger box")
+        self.gas_updates_since_sort += fraction_active * s.n_gas
+        if fraction_active > 0.25 or (self.steps_since_sort >= REBUILD_EVERY and
+                                      self.gas_updates_since_sort >= 0.25 * s.n_gas):
             order = self.tree.build(s.pos[gas], self.radius)
             s.reorder(np.concatenate([order, np.arange(s.n_gas, s.n)]))
             self.radius = self.radius[order]
             self.steps_since_sort = 0
+            self.gas_updates_since_sort = 0.0
             self.steps_since_gravity_build = REBUILD_EVERY  # the gravity tree's order is stale
         self.tree.refit(s.pos[gas], self.radius)
         self.steps_since_sort += 1

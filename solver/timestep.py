@@ -86,16 +86,15 @@ def wake_neighbours(targets, offsets, counts, nbrs, slot, steps, ti_now, ti_begi
                 wake_end[j] = e
     woken = 0
     for j in candidates[:nc]:
-        if wake_end[j] >= 0:
-            new = wake_end[j] - ti_begin[j]
-            corr = 0.5 * (new - ti_step[j]) * dt_tick
-            for k in range(3):
-                vel[j, k] += acc[j, k] * corr
-                B[j, k] += dBdt[j, k] * corr
-            u[j] += dudt[j] * corr
-            psi[j] += dpsidt[j] * corr
-            ti_step[j] = new
-            woken += 1
+        new = wake_end[j] - ti_begin[j]
+        corr = 0.5 * (new - ti_step[j]) * dt_tick
+        for k in range(3):
+            vel[j, k] += acc[j, k] * corr
+            B[j, k] += dBdt[j, k] * corr
+        u[j] += dudt[j] * corr
+        psi[j] += dpsidt[j] * corr
+        ti_step[j] = new
+        woken += 1
     return woken
 
 

@@ -19,8 +19,8 @@ their bounding box (``_group_leaves``), and each then scans only the leaves that
 (``_scan_leaves``, with the same per-leaf test as a walk of its own, so the lists are the ones a
 walk per target gives, in the same order). Node data are packed one cache line per node
 (``pack_nodes``). On the 3D Orszag-Tang slab (78 list entries per particle) this took the lists
-from 3.3 to 2.0 us per particle on 2 threads (benchmarks/SPH.md); a leaf of 12 particles is
-the fastest of 6, 8, 12, 16 and 24 there.
+from 3.3 to 1.6-2.0 us per particle on 2 threads (benchmarks/SPH.md); a leaf of 12 particles
+is the fastest of 6, 8, 12, 16 and 24 there.
 """
 import numpy as np
 from numba import njit, prange
@@ -133,15 +133,10 @@ def refit(pos, radius, start, end, child, node_lo, node_hi, node_rmax):
 
 @njit(cache=True, inline="always")
 def min_image(dx, size, periodic):
-    """dx - size round(dx/size) where periodic: by comparisons, not a division (a division per
-    pair and axis was the largest cost of the neighbour search); one pass for |dx| < 1.5 size,
-    the case of wrapped positions."""
-    if periodic:
-        half = 0.5 * size
-        while dx > half:
-            dx -= size
-        while dx < -half:
-            dx += size
+    """dx - size round(dx/size) where periodic, the division taken only where |dx| > size/2 (a
+    division per pair and axis was the largest cost of the neighbour search)."""
+    if periodic and (dx > 0.5 * size or dx < -0.5 * size):
+        return dx - size * np.floor(dx / size + 0.5)
     return dx
 
 

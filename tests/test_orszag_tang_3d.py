@@ -43,6 +43,8 @@ def test_slab_is_a_close_packed_lattice():
 def test_layers_and_dimension_are_checked():
     with pytest.raises(ParamError, match="'layers' = 10"):
         slab(16, layers=10)
+    with pytest.raises(ParamError, match="'layers' = 9"):
+        slab(16, layers=9)
     with pytest.raises(ParamError, match="'dimension' = 1 is not allowed for orszag_tang"):
         p, setup = resolve({"setup": "orszag_tang", "dimension": 1})
         setup.make_state(p)

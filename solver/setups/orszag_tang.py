@@ -18,8 +18,9 @@ from ..state import Box, State
 from .lattice import close_packed, hexagonal
 
 KEYS = {
-    "layers": Key(24, "a whole multiple of 3 >= 6 (close-packed layers of the 3D slab)",
-                  lambda v: number(6, integer=True)(v) and int(v) % 3 == 0),
+    "layers": Key(24, "a whole multiple of 3 >= 12 (close-packed layers of the 3D slab; with "
+                  "fewer, a kernel 2h reaches half the slab)",
+                  lambda v: number(12, integer=True)(v) and int(v) % 3 == 0),
 }
 DEFAULTS = {"dimension": 2, "gamma": 5.0 / 3.0, "t_end": 1.0, "output_times": [0.5, 1.0],
             "resolution": 128, "scheme": "standard"}
