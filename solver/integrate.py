@@ -88,9 +88,10 @@ class Simulation:
     def _sort_or_refit(self, fraction_active):
         """The SPH tree over the gas (particles [0, n_gas)): a Morton re-sort of the gas when many
         are active, or after REBUILD_EVERY steps once the gas updates since the last sort add
-        up to a quarter of the gas; a refit in between. A sort and the reordering of every
-        array cost as much as ~N/30 particle updates, so at 1% active a sort every 8 steps
-        was 15% of the step (benchmarks/SPH.md); counting updates keeps it a few per cent."""
+        up to a quarter of the gas; a refit in between. A sort with the reordering of every
+        array costs about as much as N/30 particle updates (profiled: 26 ms for the reordering
+        at 1.1e5 particles), so amortised over N/4 updates it adds at most ~13% to an update,
+        where a sort every 8 steps at 1% active would add ~40%."""
         s = self.state
         s.box.wrap(s.pos)
         gas = s.gas
