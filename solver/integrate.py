@@ -147,11 +147,10 @@ class Simulation:
             gradb = np.empty(s.n_gas)
         lists = density_pass(self.tree, s, targets, self.radius, p["hfact"], p["h_tolerance"],
                              curl, gradb)
-        if self.mhd:
-            if self.switch:
-                update_resistivity_switch(targets, s.ti_step[targets] * self.dt_tick, s.h, s.rho,
-                                          s.B_pred, s.divB, curl, gradb, s.u, s.B, s.gamma,
-                                          s.alpha_B, self.switch, p["alpha_B_max"])
+        if self.mhd and self.switch:
+            update_resistivity_switch(targets, s.ti_step[targets] * self.dt_tick, s.h, s.rho,
+                                      s.B_pred, s.divB, curl, gradb, s.u, s.B, s.gamma,
+                                      s.alpha_B, self.switch, p["alpha_B_max"])
         sph_forces(targets, *lists, s.pos, s.vel_pred, s.mass, s.u_pred, s.h, s.rho, s.omega,
                    s.alpha, s.alpha_u, s.B_pred, s.psi_pred, s.alpha_B, s.divB, s.divv, s.frozen,
                    box.size, box.periodic, box.ndim, s.gamma, self.mhd, self.resistivity,
