@@ -13,7 +13,7 @@ idealized:
     convergence: [100, 200, 400]
     levels:
       dim~3:
-        params: {dimension: 3, resolution: 24, tube_width: 8}
+        params: {dimension: 3, resolution: 24, tube_width: 12}
         threads: 1
         resources: {mem_mb: 1500, runtime: 10}
   sedov:

@@ -12,6 +12,7 @@ gamma = 5/3, Bx = 3/sqrt(4 pi), (rho, P, By) = (1, 1, 5/sqrt(4 pi)) | (0.1, 10, 
 """
 import numpy as np
 
+from ..density import LIST_PAD
 from ..params import Key, ParamError, number
 from ..schemes import SCHEMES
 from ..state import Box, State
@@ -34,7 +35,8 @@ KEYS = {
     "x_range": Key([-0.5, 0.5], "[x_min, x_max] with x_min < x_interface < x_max",
                    lambda v: isinstance(v, list) and len(v) == 2 and all(number()(x) for x in v)),
     "x_interface": Key(0.0, "a number inside x_range", number()),
-    "tube_width": Key(12, "an integer >= 4 (3D: particles across the tube, dense side)",
+    "tube_width": Key(12, "an integer >= 4 (3D: particles across the tube, dense side; wide "
+                      "enough that the neighbour radius stays below half the width)",
                       number(4, integer=True)),
 }
 DEFAULTS = {"dimension": 1, "gamma": 1.4, "t_end": 0.2, "resolution": 400}
@@ -52,6 +54,19 @@ def _full(s):
     return {k: float(s.get(k, 0.0)) for k in STATE_KEYS}
 
 
+def _check_width(p, contrast):
+    """The minimum image sees one periodic copy of each neighbour, so the neighbour radius
+    2 h LIST_PAD must stay below half the tube's width. The sparse side has the largest h,
+    hfact dx_dense contrast^(1/3), so the width in dense spacings must exceed
+    4 LIST_PAD hfact contrast^(1/3) (Sod: 10.6, shock tube 1b: 11.4)."""
+    need = 4.0 * LIST_PAD * p["hfact"] * contrast ** (1.0 / 3.0)
+    if p["tube_width"] <= need:
+        raise ParamError(f"parameter 'tube_width' = {p['tube_width']} is not allowed: the sparse "
+                         f"side's neighbour radius reaches half the tube; expected an integer "
+                         f"> {need:.2f} (4 x {LIST_PAD} x hfact {p['hfact']} x density ratio "
+                         f"{contrast:.3g}^(1/3))")
+
+
 def make_state(p):
     ndim = p["dimension"]
     if ndim == 2:
@@ -67,6 +82,8 @@ def make_state(p):
                          f"x_range = {p['x_range']}")
     dense = max(left["rho"], right["rho"])
     dx_dense = 1.0 / p["resolution"]
+    if ndim == 3:
+        _check_width(p, dense / min(left["rho"], right["rho"]))
     width = p["tube_width"] * dx_dense if ndim == 3 else 1.0
     n_dense = p["tube_width"]
     pos_parts, side = [], []
