@@ -14,10 +14,13 @@ bookkeeping) and the neighbour count (inside 2h) and list entries per particle.
 
 ``--block``: the block-timestep case. A cylinder through the slab at the centre is heated
 (u x 256, so its steps are 16x shorter, and the limiter keeps its neighbours within 4x), and
-each substep of one heated cylinder's step is timed; prints the wall time per active particle
-update over the substeps with about 1% (0.5-2%) and 10% (5-20%) of the particles active, and
-its ratio to the all-active step (every substep's whole work: sort or refit, lists, forces,
-timesteps, kicks and the drift of every particle).
+every substep is timed over a few of the heated particles' steps; prints the wall time per
+active particle update over the substeps with about 1% (0.5-2%) and 10% (5-20%) of the
+particles active, and its ratio to the all-active step (every substep's whole work: sort or
+refit, lists, prediction, forces, timesteps, kicks and the drift of every particle). Like the
+all-active figure it is the best of repeated runs (3), with the spread of the repeats beside
+it: a 1% substep lasts ~10 ms, so one slow moment of a shared machine moves a single run's
+figure by tens of per cent.
 """
 import argparse
 import time
@@ -99,26 +102,31 @@ def block(resolution, scheme, hot_fraction):
         stamps.append((t0, out[0].shape[0]))
         return out
     sim.forces = recorded
-    sim.advance_to(4e-3 * 64 / resolution)  # a few of the heated particles' steps
+    sim.advance_to(8e-3 * 64 / resolution)  # a few of the heated particles' steps
     t = np.array([x[0] for x in stamps])
     active = np.array([x[1] for x in stamps[:-1]])  # from one step's forces to the next's
     return active, np.diff(t), sim.state.n
 
 
-def block_costs(resolution, scheme):
-    """{case: (substeps, mean active fraction, wall us per active particle update)} over the
-    substeps with about 1% (0.5-2%) and 10% (5-20%) of the particles active, from runs with
-    heated cylinders of 0.05% and 2% of the area."""
-    runs = [block(resolution, scheme, f) for f in (5e-4, 0.02)]
-    active = np.concatenate([r[0] for r in runs])
-    dt = np.concatenate([r[1] for r in runs])
-    n = runs[0][2]
-    out = {}
-    for name, lo, hi in (("1%", 0.005, 0.02), ("10%", 0.05, 0.2)):
-        m = (active >= lo * n) & (active < hi * n)
-        out[name] = (m.sum(), active[m].mean() / n if m.any() else np.nan,
-                     1e6 * dt[m].sum() / active[m].sum() if m.any() else np.nan)
-    return out
+def block_costs(resolution, scheme, repeats=3):
+    """{case: (substeps, mean active fraction, wall us per active particle update: the best
+    and the worst of the repeats)} over the substeps with about 1% (0.5-2%) and 10% (5-20%)
+    of the particles active, from runs with heated cylinders of 0.05% and 2% of the area."""
+    per_run = []
+    for _ in range(repeats):
+        runs = [block(resolution, scheme, f) for f in (5e-4, 0.02)]
+        active = np.concatenate([r[0] for r in runs])
+        dt = np.concatenate([r[1] for r in runs])
+        n = runs[0][2]
+        row = {}
+        for name, lo, hi in (("1%", 0.005, 0.02), ("10%", 0.05, 0.2)):
+            m = (active >= lo * n) & (active < hi * n)
+            row[name] = (m.sum(), active[m].mean() / n if m.any() else np.nan,
+                         1e6 * dt[m].sum() / active[m].sum() if m.any() else np.nan)
+        per_run.append(row)
+    return {name: (per_run[0][name][0], per_run[0][name][1],
+                   min(r[name][2] for r in per_run), max(r[name][2] for r in per_run))
+            for name in per_run[0]}
 
 
 def main():
@@ -132,7 +140,9 @@ def main():
     numba.set_num_threads(a.threads)
     total = timers()
     for scheme in a.schemes:
-        all_active(16, scheme, 2, total)  # compile
+        all_active(16, scheme, 2, total)  # compile (or load from numba's cache)
+        if a.block:
+            block(32, scheme, 5e-3)  # and the functions only sparse steps call
     print(f"threads = {numba.get_num_threads()}; microseconds of wall time per particle-step, "
           f"best of 2, {a.steps} all-active steps")
     for scheme in a.schemes:
@@ -146,10 +156,11 @@ def main():
                   f"entries {lists:5.1f}  step {us:5.2f}  |  " +
                   "  ".join(f"{k} {v:4.2f}" for k, v in split.items()), flush=True)
             if a.block:
-                for case, (nsub, frac, per) in block_costs(n, scheme).items():
+                for case, (nsub, frac, per, worst) in block_costs(n, scheme).items():
                     print(f"    block steps, {case:>3s} active: {nsub:2d} substeps with "
-                          f"{frac:5.1%} active on average, {per:5.2f} us per active particle update, "
-                          f"{per / us:4.1f}x the all-active step", flush=True)
+                          f"{frac:5.1%} active on average, {per:5.2f} us per active particle "
+                          f"update (repeats up to {worst:5.2f}), {per / us:4.2f}x the all-active "
+                          "step", flush=True)
 
 
 if __name__ == "__main__":

@@ -133,17 +133,21 @@ def solve_density(targets, offsets, counts, nbrs, pos, vel, mass, h, rho, omega,
 
 
 def density_pass(tree, st, targets, radius, hfact, tol, curlB=None, gradB_norm=None,
-                 max_tries=20):
+                 predict=None, max_tries=20):
     """Neighbour lists of ``targets`` and their converged h, rho, Omega and div v; given curlB
     and gradB_norm arrays (n_gas), also div B (st.divB), curl B and |grad B| of B_pred.
 
-    ``radius`` (the list radii the tree was refitted with) is widened where h outgrew it."""
+    ``radius`` (the list radii the tree was refitted with) is widened where h outgrew it.
+    ``predict(lists)``, if given, brings vel_pred and B_pred of the targets and their list
+    neighbours up to date before the sums read them."""
     box = st.box
     gradients = curlB is not None
     if not gradients:
         curlB, gradB_norm = np.empty((0, 3)), np.empty(0)
     for _ in range(max_tries):
         lists = tree.neighbours(targets, st.pos, radius)
+        if predict is not None:
+            predict(lists)
         flagged = solve_density(targets, *lists, st.pos, st.vel_pred, st.mass, st.h, st.rho,
                                 st.omega, st.divv, radius, st.frozen, box.size, box.periodic,
                                 box.ndim, hfact, tol, gradients, st.B_pred, st.divB, curlB,

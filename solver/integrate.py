@@ -3,8 +3,9 @@
 One step at integer time ti: the active particles (whose step ends at ti) get fresh neighbour
 lists, density and forces; they receive the closing half kick of their old step and, after the
 timestep criteria and the Saitoh-Makino limiter (timestep.py), the opening half kick of the new
-one; then every particle drifts to the next time at which any step ends. Inactive particles enter
-the force sums with predicted velocity, energy, density and h.
+one; then every particle drifts (position, density, h) to the next time at which any step ends.
+Inactive particles enter the force sums with velocity, energy, B and psi predicted when a sum
+first needs them (Simulation._predict).
 
 The run is cut into synchronisation intervals between consecutive output and diagnostic times.
 Each interval starts from a synchronised state with a full force evaluation, so a run resumed from
@@ -31,8 +32,10 @@ from .forces import sph_forces
 from .mhd import RESIST_ARTIFICIAL, RESIST_NONE, RESIST_PHYSICAL
 from .schemes import RESISTIVITY_CODE, SCHEMES
 from .switches import update_resistivity_switch, update_switches
-from .timestep import TICK_BITS, drift, kick, new_steps, wake_neighbours
+from .timestep import (TICK_BITS, drift, due, kick, members, new_steps, next_end, predict,
+                       wake_neighbours)
 from .tree import Tree
+from .state import all_finite
 from .units import COSMO
 
 REBUILD_EVERY = 8  # steps at least between Morton re-sorts while few are active (refits between)
@@ -74,6 +77,10 @@ class Simulation:
         self.steps_since_gravity_build = REBUILD_EVERY
         self.lambda_term = 0.0 if self.cosmo is None else self.cosmo.lambda_term
         self.dt_tick = 0.0
+        self._seen = np.zeros(state.n, np.bool_)  # scratch of _predict
+        self._wake_end = np.full(state.n, -1, np.int64)  # scratch of wake_neighbours
+        # signal speeds and lap u, written for the active gas by sph_forces, zero for dark matter
+        self._vsig, self._lap_u = np.zeros(state.n), np.zeros(state.n)
         box = state.box
         self.tree = Tree(box.ndim, box.lo, box.size, box.periodic)
         self.steps_since_sort = REBUILD_EVERY
@@ -86,9 +93,10 @@ class Simulation:
 
     # -- forces -----------------------------------------------------------------------------
     def _sort_or_refit(self, fraction_active):
-        """The SPH tree over the gas (particles [0, n_gas)): a Morton re-sort of the gas when many
-        are active, or after REBUILD_EVERY steps once the gas updates since the last sort add
-        up to a quarter of the gas; a refit in between. A sort with the reordering of every
+        """The SPH tree over the gas (particles [0, n_gas)); returns whether the gas was
+        re-sorted. A Morton re-sort of the gas when many are active, or after REBUILD_EVERY
+        steps once the gas updates since the last sort add up to a quarter of the gas; a refit
+        in between. A sort with the reordering of every
         array costs about as much as N/30 particle updates (profiled: 26 ms for the reordering
         at 1.1e5 particles), so amortised over N/4 updates it adds at most ~13% to an update,
         where a sort every 8 steps at 1% active would add ~40%."""
@@ -104,8 +112,9 @@ class Simulation:
                            "minimum image misses neighbours; use more particles across or a "
                            "larger box")
         self.gas_updates_since_sort += fraction_active * s.n_gas
-        if fraction_active > 0.25 or (self.steps_since_sort >= REBUILD_EVERY and
-                                      self.gas_updates_since_sort >= 0.25 * s.n_gas):
+        sort = fraction_active > 0.25 or (self.steps_since_sort >= REBUILD_EVERY and
+                                          self.gas_updates_since_sort >= 0.25 * s.n_gas)
+        if sort:
             order = self.tree.build(s.pos[gas], self.radius)
             s.reorder(np.concatenate([order, np.arange(s.n_gas, s.n)]))
             self.radius = self.radius[order]
@@ -114,6 +123,7 @@ class Simulation:
             self.steps_since_gravity_build = REBUILD_EVERY  # the gravity tree's order is stale
         self.tree.refit(s.pos[gas], self.radius)
         self.steps_since_sort += 1
+        return sort
 
     def forces(self, ti_now):
         """Density and forces of the particles active at ti_now.
@@ -121,16 +131,14 @@ class Simulation:
         Returns (targets, lists, vsig, lap_u): the active particles, gas first, with their SPH
         neighbour lists (empty for dark matter), signal speeds and lap u."""
         s = self.state
-        active = s.ti_begin + s.ti_step == ti_now
-        if s.n_gas:  # the sort permutes the gas, so the targets are found after it
-            self._sort_or_refit(np.count_nonzero(active[s.gas]) / s.n_gas)
-        targets = np.flatnonzero(s.ti_begin + s.ti_step == ti_now)
+        targets = due(s.ti_begin, s.ti_step, ti_now)
+        if s.n_gas and self._sort_or_refit(np.searchsorted(targets, s.n_gas) / s.n_gas):
+            targets = due(s.ti_begin, s.ti_step, ti_now)  # the sort permuted the gas
         gas_targets = targets[targets < s.n_gas]
-        vsig = np.zeros(s.n)
-        lap_u = np.zeros(s.n)
-        s.acc[targets] = 0.0
-        if s.n_gas:
-            lists = self._sph_forces(gas_targets, vsig, lap_u)
+        vsig, lap_u = self._vsig, self._lap_u
+        s.acc[targets[targets >= s.n_gas]] = 0.0  # the gas's come from sph_forces, after
+        if s.n_gas:  # the prediction from the old ones
+            lists = self._sph_forces(gas_targets, vsig, lap_u, ti_now)
         else:
             lists = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
         if self.gravity:
@@ -143,7 +151,7 @@ class Simulation:
         self.n_evaluations += 1
         return targets, lists, vsig, lap_u
 
-    def _sph_forces(self, targets, vsig, lap_u):
+    def _sph_forces(self, targets, vsig, lap_u, ti_now):
         """Density, hydro and MHD forces of the active gas; returns their neighbour lists."""
         s = self.state
         p = self.p
@@ -153,7 +161,7 @@ class Simulation:
             curl = np.empty((s.n_gas, 3))
             gradb = np.empty(s.n_gas)
         lists = density_pass(self.tree, s, targets, self.radius, p["hfact"], p["h_tolerance"],
-                             curl, gradb)
+                             curl, gradb, lambda lists: self._predict(targets, lists, ti_now))
         if self.mhd and self.switch:
             update_resistivity_switch(targets, s.ti_step[targets] * self.dt_tick, s.h, s.rho,
                                       s.B_pred, s.divB, curl, gradb, s.u, s.B, s.gamma,
@@ -164,6 +172,18 @@ class Simulation:
                    p["eta"] or 0.0, self.cleaning, p["sigma"], p["psi_divv_term"],
                    p["beta_borve"], s.acc, s.dudt, vsig, lap_u, s.dBdt, s.dpsidt)
         return lists
+
+    def _predict(self, targets, lists, ti_now):
+        """Predicted v, u, B, psi at ti_now of the active gas and their neighbours, the only
+        particles whose predicted values the SPH sums, switches and kicks read (all the gas
+        when more than a quarter is active: then the search for the distinct ones costs more)."""
+        s = self.state
+        if targets.shape[0] > s.n_gas // 4:
+            idx = np.arange(s.n_gas)
+        else:
+            idx = members(targets, *lists, self._seen)
+        predict(idx, ti_now, self.dt_tick, s.vel, s.vel_pred, s.acc, s.u, s.u_pred, s.dudt, s.B,
+                s.B_pred, s.dBdt, s.psi, s.psi_pred, s.dpsidt, s.ti_begin, s.ti_step)
 
     def _gravity(self, targets):
         """Softened tree gravity from every particle on the targets (added to acc), and the
@@ -210,11 +230,10 @@ class Simulation:
     def _long_range_kick(self, dt):
         """Half kick of every (unfrozen) particle by the long-range field: v += acc_long dt/2
         (KDK: the closing half kick of a PM step and the opening one of the next both use the
-        field at their common end). The predicted velocities get it too: at a PM step's end
-        they are the synchronised ones the forces read."""
+        field at their common end). Every particle is active at a PM step, so the forces that
+        follow the closing half predict v from the kicked velocities."""
         s = self.state
         s.vel += 0.5 * dt * s.acc_long
-        s.vel_pred += 0.5 * dt * s.acc_long
 
     def initialise(self):
         """SPH density, h, Omega, div v and div B of the initial conditions, so that the t = 0
@@ -255,7 +274,7 @@ class Simulation:
             max_ticks = max(np.int64(1), np.int64(min(float(n_ticks), dt_max / dt_tick)))
         pm_ticks = np.int64(1) << (int(max_ticks).bit_length() - 1)  # the longest step
         self._synchronise()
-        slot = np.full(s.n, -1, np.int64)
+        slot = np.full(s.n, -1, np.int64)  # slot[j] = index of j in targets, -1 if inactive
         ti = np.int64(0)
         while True:
             pm_step = self.mesh is not None and ti % pm_ticks == 0  # every particle active
@@ -270,7 +289,6 @@ class Simulation:
                 s.ti_begin[:] = ti
                 s.ti_step[:] = 0
                 break
-            slot[:] = -1
             slot[targets] = np.arange(targets.shape[0])
             steps = new_steps(targets, *lists, slot, s.h, vsig, s.acc, s.acc_long, self.softening(),
                               s.ti_step, ti, dt_tick, max_ticks, p["courant"], p["force_factor"],
@@ -278,7 +296,7 @@ class Simulation:
             if steps.min() < 1:
                 self._underflow(targets, steps, vsig, t0 + ti * dt_tick, dt_tick)
             wake_neighbours(targets, *lists, slot, steps, ti, s.ti_begin, s.ti_step, s.vel, s.u,
-                            s.B, s.psi, s.acc, s.dudt, s.dBdt, s.dpsidt, dt_tick)
+                            s.B, s.psi, s.acc, s.dudt, s.dBdt, s.dpsidt, dt_tick, self._wake_end)
             dt_new = steps * dt_tick
             gas = targets < s.n_gas
             update_switches(targets[gas], dt_new[gas], s.h, s.u_pred, s.divv, lap_u, s.alpha,
@@ -290,10 +308,10 @@ class Simulation:
             s.ti_begin[targets] = ti
             s.ti_step[targets] = steps
             s.timebin[targets] = TICK_BITS - np.log2(steps).astype(np.int8)
-            ti_next = (s.ti_begin + s.ti_step).min()
-            drift((ti_next - ti) * dt_tick, ti_next, dt_tick, s.pos, s.vel, s.vel_pred, s.acc,
-                  s.u, s.u_pred, s.dudt, s.B, s.B_pred, s.dBdt, s.psi, s.psi_pred, s.dpsidt,
-                  s.rho, s.h, s.divv, s.ti_begin, s.ti_step, s.frozen, s.box.ndim)
+            slot[targets] = -1
+            ti_next = next_end(s.ti_begin, s.ti_step)
+            drift((ti_next - ti) * dt_tick, s.pos, s.vel, s.rho, s.h, s.divv, s.frozen,
+                  s.box.ndim)
             ti = ti_next
             self.n_steps += 1
             self._check_finite(targets, t0 + ti * dt_tick)
@@ -315,6 +333,8 @@ class Simulation:
         s = self.state
         gas = targets[targets < s.n_gas]
         for name in FINITE_FIELDS:
+            if name == "pos" and all_finite(s.pos.reshape(-1)):
+                continue
             idx = slice(None) if name == "pos" else targets if name == "vel" else gas
             bad = ~np.isfinite(s.arrays[name][idx])
             if bad.any():

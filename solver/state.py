@@ -1,8 +1,9 @@
 """The particle state: one structure of float64 arrays (SWIFT/GADGET style), plus the box.
 
 Vectors are (N, 3) in 1, 2 and 3D (unused components are zero). During a step ``vel`` and ``u``
-hold the kick (half-step) values used to drift; ``vel_pred``/``u_pred`` are the values predicted
-at the current time, which the force loops read. At synchronisation points (every output) the two
+hold the kick (half-step) values used to drift; ``vel_pred``/``u_pred`` (and B, psi) are the values
+predicted at the current time, which the force loops read, kept up to date only for the active
+gas and their neighbours (timestep.predict). At synchronisation points (every output) the two
 agree and the state is complete: a snapshot of it is a checkpoint.
 Gas comes first: particles [0, n_gas) are gas (SPH), the rest collisionless dark matter (GADGET
 order), whose gas fields stay zero.
@@ -59,6 +60,17 @@ def _wrap(pos, lo, size, periodic):
                 pos[i, k] = lo[k] + np.mod(pos[i, k] - lo[k], size[k])
                 if pos[i, k] >= lo[k] + size[k]:  # a tiny negative offset rounds up to size
                     pos[i, k] = lo[k]
+
+
+@njit(cache=True, parallel=True)
+def all_finite(x):
+    """Whether every value of the 1D array x is finite (numpy's isfinite(x).all() builds an
+    N-sized mask: a third of a millisecond per step at 1e5 positions)."""
+    bad = 0
+    for i in prange(x.shape[0]):
+        if not np.isfinite(x[i]):
+            bad += 1
+    return bad == 0
 
 
 @dataclass

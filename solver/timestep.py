@@ -14,6 +14,8 @@ the start of its step is corrected to the shortened step (Durier & Dalla Vecchia
 import numpy as np
 from numba import njit, prange
 
+from .kernels import hpow
+
 TICK_BITS = 50
 LIMITER = 4
 
@@ -66,10 +68,9 @@ def new_steps(targets, offsets, counts, nbrs, slot, h, vsig, acc, acc_long, soft
 
 @njit(cache=True)
 def wake_neighbours(targets, offsets, counts, nbrs, slot, steps, ti_now, ti_begin, ti_step, vel,
-                    u, B, psi, acc, dudt, dBdt, dpsidt, dt_tick):
-    """Saitoh-Makino wake-up of inactive neighbours; returns how many were woken."""
-    n = ti_begin.shape[0]
-    wake_end = np.full(n, -1, np.int64)
+                    u, B, psi, acc, dudt, dBdt, dpsidt, dt_tick, wake_end):
+    """Saitoh-Makino wake-up of inactive neighbours; returns how many were woken. wake_end is
+    scratch of length N, all -1 before and after the call."""
     candidates = np.empty(counts.sum(), np.int64)  # the neighbours woken, each once
     nc = 0
     for t in range(targets.shape[0]):
@@ -94,6 +95,7 @@ def wake_neighbours(targets, offsets, counts, nbrs, slot, steps, ti_now, ti_begi
         u[j] += dudt[j] * corr
         psi[j] += dpsidt[j] * corr
         ti_step[j] = new
+        wake_end[j] = -1
         woken += 1
     return woken
 
@@ -125,19 +127,71 @@ def kick(targets, dt_old, dt_new, vel, vel_pred, u, u_pred, B, B_pred, psi, psi_
 
 
 @njit(cache=True, parallel=True)
-def drift(dt, ti_now, dt_tick, pos, vel, vel_pred, acc, u, u_pred, dudt, B, B_pred, dBdt, psi,
-          psi_pred, dpsidt, rho, h, divv, ti_begin, ti_step, frozen, ndim):
+def drift(dt, pos, vel, rho, h, divv, frozen, ndim):
     """Drift every particle by dt (only along the ndim used axes: in 1D/2D v_y, v_z stay physical
-    components of a plane-symmetric flow) and predict v, u, B, psi, density and h."""
+    components of a plane-symmetric flow), with h from the continuity equation,
+    d ln h/dt = (div v)/d, and rho h^d kept fixed, as rho = m (hfact/h)^d has it (one exp per
+    particle: the exp was most of the drift's cost). The other fields are predicted on demand
+    (predict)."""
     for i in prange(pos.shape[0]):
         for k in range(ndim):
             pos[i, k] += vel[i, k] * dt
+        if not frozen[i]:
+            f = np.exp(divv[i] * dt / ndim)
+            h[i] *= f
+            rho[i] /= hpow(f, ndim)
+
+
+@njit(cache=True)
+def due(ti_begin, ti_step, ti_now):
+    """Indices of the particles whose step ends at ti_now (the active ones), in order."""
+    out = np.empty(ti_begin.shape[0], np.int64)
+    n = 0
+    for i in range(ti_begin.shape[0]):
+        if ti_begin[i] + ti_step[i] == ti_now:
+            out[n] = i
+            n += 1
+    return out[:n]
+
+
+@njit(cache=True, parallel=True)
+def next_end(ti_begin, ti_step):
+    """The earliest end of a step, min(ti_begin + ti_step)."""
+    m = ti_begin[0] + ti_step[0]
+    for i in prange(ti_begin.shape[0]):
+        m = min(m, ti_begin[i] + ti_step[i])
+    return m
+
+
+@njit(cache=True)
+def members(targets, offsets, counts, nbrs, seen):
+    """The targets and the particles of their neighbour lists, each once; seen is scratch of
+    length N, all False before and after the call."""
+    out = np.empty(targets.shape[0] + counts.sum(), np.int64)
+    n = 0
+    for t in range(targets.shape[0]):
+        for a in range(offsets[t] - 1, offsets[t] + counts[t]):
+            j = targets[t] if a < offsets[t] else nbrs[a]
+            out[n] = j  # branch-free: a shared neighbour is a coin toss for the predictor
+            n += not seen[j]
+            seen[j] = True
+    out = out[:n]
+    seen[out] = False
+    return out
+
+
+@njit(cache=True, parallel=True)
+def predict(idx, ti_now, dt_tick, vel, vel_pred, acc, u, u_pred, dudt, B, B_pred, dBdt, psi,
+            psi_pred, dpsidt, ti_begin, ti_step):
+    """v, u, B and psi of the particles idx predicted at ti_now from their kick values, which
+    hold at the middle of their step: x_pred = x + (dx/dt) (ti_now - ti_begin - ti_step/2) dt_tick.
+    Only the particles whose pairs are summed need it (SWIFT's drift on demand): at 1% active,
+    predicting all N cost more than the targets' own forces (benchmarks/SPH.md)."""
+    for t in prange(idx.shape[0]):
+        i = idx[t]
         tp = (ti_now - ti_begin[i] - 0.5 * ti_step[i]) * dt_tick
         for k in range(3):
             vel_pred[i, k] = vel[i, k] + acc[i, k] * tp
             B_pred[i, k] = B[i, k] + dBdt[i, k] * tp
         u_pred[i] = max(u[i] + dudt[i] * tp, 0.0)
         psi_pred[i] = psi[i] + dpsidt[i] * tp
-        if not frozen[i]:
-            rho[i] *= np.exp(-divv[i] * dt)
-            h[i] *= np.exp(divv[i] * dt / ndim)

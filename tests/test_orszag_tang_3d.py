@@ -6,7 +6,8 @@ import pandas as pd
 import pytest
 from scipy.spatial import cKDTree
 
-from solver.integrate import run
+from solver import integrate
+from solver.integrate import Simulation, run
 from solver.params import ParamError
 from solver.setups import resolve
 from tests.conftest import energy_drift, read
@@ -48,6 +49,32 @@ def test_layers_and_dimension_are_checked():
     with pytest.raises(ParamError, match="'dimension' = 1 is not allowed for orszag_tang"):
         p, setup = resolve({"setup": "orszag_tang", "dimension": 1})
         setup.make_state(p)
+
+
+def test_prediction_on_demand_is_exact(monkeypatch):
+    """Between a particle's kicks only the active gas and their list neighbours get predicted
+    v, u, B and psi (Simulation._predict). On a slab with a heated column (u x 256, so its
+    steps are 16x shorter and a small part of the slab is active on most substeps) the state
+    after a few of the column's steps is bit for bit that of a run that predicts every
+    particle on every substep: nothing reads a predicted value it did not bring up to date."""
+    def evolve():
+        p, setup = slab(16, layers=12)
+        st = setup.make_state(p)
+        st.u[(st.pos[:, 0] - 0.5) ** 2 + (st.pos[:, 1] - 0.5) ** 2 < 0.002] *= 256.0
+        sim = Simulation(st, p)
+        sim.initialise()
+        sim.advance_to(0.05)
+        return sim, st.arrays, np.argsort(st.ids)
+
+    sparse = []
+    members = integrate.members
+    monkeypatch.setattr(integrate, "members", lambda *a: sparse.append(1) or members(*a))
+    sim, on_demand, order = evolve()
+    assert len(sparse) >= 5  # measured: 8 of the 20 steps have under a quarter of the gas active
+    monkeypatch.setattr(integrate, "members", lambda *a: np.arange(a[-1].shape[0]))
+    _, every, order_every = evolve()
+    for name in ("pos", "vel", "u", "B", "psi", "rho", "h", "alpha", "alpha_B", "divB"):
+        assert np.array_equal(on_demand[name][order], every[name][order_every]), name
 
 
 @pytest.fixture(scope="module")
