@@ -107,10 +107,10 @@ class Simulation:
         half = 0.5 * s.box.size[s.box.periodic]
         if half.size and self.radius.max() >= half.min():
             i = int(np.argmax(self.radius))
-            raise RunError(f"the neighbour radius 2 h {LIST_PAD} = {self.radius[i]:.4g} of particle "
-                           f"ID {s.ids[i]} reaches half the periodic box ({half.min():.4g}): the "
-                           "minimum image misses neighbours; use more particles across or a "
-                           "larger box")
+            raise RunError(f"the neighbour radius 2 h {LIST_PAD} = {self.radius[i]:.4g} of "
+                           f"particle ID {s.ids[i]} reaches half the periodic box "
+                           f"({half.min():.4g}): the minimum image misses neighbours; use more "
+                           "particles across or a larger box")
         self.gas_updates_since_sort += fraction_active * s.n_gas
         sort = fraction_active > 0.25 or (self.steps_since_sort >= REBUILD_EVERY and
                                           self.gas_updates_since_sort >= 0.25 * s.n_gas)

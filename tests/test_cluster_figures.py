@@ -126,11 +126,14 @@ def test_slice_figure_fewer_schemes_and_empty(tmp_path):
 
 
 def test_slice_image_masks():
-    arrays = {"rho_msun_kpc3": np.array([0.0, 10.0]), "divb_error": np.array([-np.inf, np.nan])}
+    """No gas is NaN, div B = 0 (eps_B = -inf) the lowest colour, and eps_B is drawn in the
+    paper's convention: the slices' (ours, support 2h) + log10 2."""
+    arrays = {"rho_msun_kpc3": np.array([0.0, 10.0]),
+              "divb_error": np.array([-np.inf, np.nan, -1.5])}
     rho = slice_image(arrays, "rho_msun_kpc3")
     assert np.isnan(rho[0]) and rho[1] == pytest.approx(1.0)
     divb = slice_image(arrays, "divb_error")
-    assert divb[0] == -3.0 and np.isnan(divb[1])
+    assert divb[0] == -3.0 and np.isnan(divb[1]) and divb[2] == pytest.approx(-1.5 + 0.30103)
 
 
 def test_fig07_profiles(tmp_path):
@@ -143,6 +146,10 @@ def test_fig07_profiles(tmp_path):
     eta_lines = [ln.get_label() for ln in fig.axes[1].get_lines() if len(ln.get_xdata())]
     assert "Control" not in eta_lines and "Cleaned" not in eta_lines and "Standard" in eta_lines
     assert "Control" in fig.axes[1].get_title(loc="left")
+    drawn = fig.axes[2].get_lines()[0]  # Control's divergence error, the paper's convention
+    table = pd.read_csv(paths[ALL.index("control")]).dropna(subset=["mean_log_divb_error"])
+    assert np.allclose(drawn.get_ydata(), table["mean_log_divb_error"] + np.log10(2.0))
+    assert "h_{\\rm G}" in fig.axes[2].get_ylabel()
     # the r200 line's label: drawn above the top panel (outside it, so the legend, wherever
     # "best" puts it, cannot hide it), touching no other text
     label = [t for t in fig.findobj(lambda a: hasattr(a, "get_text"))

@@ -9,6 +9,7 @@ from solver.analysis.mhd_tests import write_maps
 from solver.figures import (fig01_orszag_tang, fig02_orszag_tang_divb, fig03_blast,
                             fig04_blast_divb, figA1_shocktube_1b, sweep_sigma,
                             validation_gravity, validation_sedov, validation_sod)
+from solver.figures.mhd_maps import map_grid
 
 
 def write(path, **columns):
@@ -127,6 +128,15 @@ def test_mhd_map_figures(tmp_path, module, reference):
     module.plot(maps=maps, out=out, **kwargs)
     assert out.stat().st_size > 0 and out.with_suffix(".png").stat().st_size > 0
     module.plot(maps=maps[:1], out=out, **kwargs)  # fewer schemes configured
+
+
+def test_divergence_maps_are_drawn_in_the_papers_convention(tmp_path):
+    """The divergence error row shows log10(h_G |div B|/|B|), h_G = 2h: the maps' + log10 2."""
+    path = maps_file(tmp_path / "s.h5", "standard", "Standard")
+    fig = map_grid([path], ["divb_error"])
+    x = (np.arange(32) + 0.5) / 32
+    assert np.allclose(fig.axes[0].images[0].get_array(), -3 + x[None, :] + np.log10(2.0))
+    assert "h_{\\rm G} = 2h" in fig.axes[-1].get_ylabel()  # the colour bar
 
 
 def test_figA1_shocktube_1b(tmp_path):

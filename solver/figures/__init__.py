@@ -5,6 +5,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+# the divergence error in the paper's convention (solver.analysis.divb_error_paper: h_G = 2h)
+EPS_B_PAPER = r"$\epsilon_B = \log_{10}(h_{\rm G}\,|\nabla\cdot B|/|B|)$, $h_{\rm G} = 2h$"
+MEAN_EPS_B_PAPER = r"$\langle\log_{10}(h_{\rm G}\,|\nabla\cdot B|/|B|)\rangle$"
+
 
 def log_ticks(axis, subs=(1.0, 2.0, 5.0)):
     """Major ticks of a log ``axis`` (ax.xaxis or ax.yaxis) at subs x 10^k, labelled as plain

@@ -3,9 +3,10 @@ Figs 5, 6 and 9, and the scheme styles and table reading of the line plots of Fi
 
 Slice grids. One panel per scheme and quantity, a colour bar per quantity shared by its panels:
 density log10(rho / Msun kpc^-3), field amplitude log10(|B| / G) and the divergence error
-eps_B = log10(h |div B| / |B|) (eq. 8; already a logarithm, so on a linear scale). Axes are x and
-y in Mpc relative to the halo centre, with a dashed circle of r200. Figs 5 and 6 have one column
-per scheme and the quantities in rows; Fig. 9 the transpose (the paper's layouts).
+eps_B = log10(h_G |div B| / |B|) (eq. 8 in the paper's convention, h_G = 2h: the slices' value
++ log10 2, solver.analysis.divb_error_paper; already a logarithm, so on a linear scale). Axes
+are x and y in Mpc relative to the halo centre, with a dashed circle of r200. Figs 5 and 6 have
+one column per scheme and the quantities in rows; Fig. 9 the transpose (the paper's layouts).
 
 Colour limits. The paper's text gives none, and its Figs 6 and 9 are "the same as Fig. 5", so
 every slice figure uses one fixed scale per quantity (panels of different figures compare):
@@ -33,16 +34,16 @@ import numpy as np
 import pandas as pd
 from matplotlib.patches import Circle
 
+from ..analysis import divb_error_paper
 from ..analysis.mhd_tests import read_maps
 from ..schemes import SCHEMES
-from . import log_ticks
+from . import EPS_B_PAPER, log_ticks
 
 # map name in slices.h5: (colour-bar label, colour map, (vmin, vmax), take log10)
 SLICE_QUANTITY = {
     "rho_msun_kpc3": (r"$\log_{10}\,\rho$ [M$_\odot$ kpc$^{-3}$]", "viridis", (0.0, 6.0), True),
     "B_gauss": (r"$\log_{10}\,|B|$ [G]", "inferno", (-12.0, -5.0), True),
-    "divb_error": (r"$\epsilon_B = \log_{10}(h\,|\nabla\cdot B|/|B|)$", "magma", (-3.0, 1.0),
-                   False),
+    "divb_error": (EPS_B_PAPER, "magma", (-3.0, 1.0), False),
 }
 SLICE_ROWS = list(SLICE_QUANTITY)  # density, field amplitude, divergence error
 NO_GAS = "0.85"  # colour of pixels without gas
@@ -130,6 +131,8 @@ def slice_image(arrays, name):
     """The image drawn for one slice quantity (see the module docstring for its NaN/inf)."""
     vmin = SLICE_QUANTITY[name][2][0]
     a = np.asarray(arrays[name], float)
+    if name == "divb_error":
+        a = divb_error_paper(a)
     if SLICE_QUANTITY[name][3]:
         with np.errstate(divide="ignore", invalid="ignore"):
             a = np.log10(np.where(a > 0, a, np.nan))

@@ -1,6 +1,6 @@
 """Fig. 2: Orszag-Tang vortex at t = 1.0, resistivity parameter alpha_B (top) and divergence
-error eps_B = log10(h |div B|/|B|) (bottom) of the Standard, PM05 cleaned and TP13 cleaned
-schemes."""
+error eps_B = log10(h_G |div B|/|B|) in the paper's convention (h_G = 2h; bottom) of the
+Standard, PM05 cleaned and TP13 cleaned schemes."""
 import matplotlib.pyplot as plt
 
 from . import save

@@ -1,5 +1,6 @@
 """Fig. 4: MHD blast wave at t = 0.03, resistivity parameter alpha_B (top) and divergence error
-eps_B = log10(h |div B|/|B|) (bottom) of the Standard, PM05 cleaned and TP13 cleaned schemes."""
+eps_B = log10(h_G |div B|/|B|) in the paper's convention (h_G = 2h; bottom) of the Standard, PM05
+cleaned and TP13 cleaned schemes."""
 import matplotlib.pyplot as plt
 
 from . import save

@@ -2,12 +2,13 @@
 weighted mean magnetic field amplitude |B| (top), the mean applied resistivity eta (middle; eta =
 alpha_B v_sig h / 2 of the switches, the fixed eta of Constant; schemes without resistivity,
 eta = 0, cannot be drawn on the log axis and are named above the panel instead) and the mean
-divergence error <log10(h |div B| / |B|)> (bottom, linear, a dotted line where the divergence
-equals the field), in logarithmic shells of radius (kpc, log axis). Bins without gas are
-skipped; the dotted vertical line is r200."""
+divergence error <log10(h_G |div B| / |B|)> in the paper's convention (h_G = 2h; bottom, linear,
+a dotted line where h_G |div B| equals |B|), in logarithmic shells of radius (kpc, log axis).
+Bins without gas are skipped; the dotted vertical line is r200."""
 import matplotlib.pyplot as plt
 
-from . import save
+from ..analysis import divb_error_paper
+from . import MEAN_EPS_B_PAPER, save
 from .cluster_maps import (finite, log_y, mark_r200, omitted_note, plot_eta, positive,
                            radius_axis, read_tables, scheme_label, scheme_style, sci)
 
@@ -21,7 +22,7 @@ def plot(profiles, out):
     for key, df in tables:
         style = dict(marker="o", ms=2.5, label=scheme_label(key), **scheme_style(key))
         a.plot(*positive(df["r_kpc"], df["B_gauss"]), **style)
-        c.plot(*finite(df["r_kpc"], df["mean_log_divb_error"]), **style)
+        c.plot(*finite(df["r_kpc"], divb_error_paper(df["mean_log_divb_error"])), **style)
     log_y(a)
     a.set_ylabel(r"$|B|$ [G]")
     omitted = plot_eta(b, tables)
@@ -29,7 +30,7 @@ def plot(profiles, out):
         b.set_title(omitted_note(omitted), loc="left", fontsize=8)
     b.set_ylabel(r"$\eta$ [cm$^2$ s$^{-1}$]")
     c.axhline(0.0, color="0.5", lw=0.8, ls=":", zorder=0)
-    c.set_ylabel(r"$\langle\log_{10}(h\,|\nabla\cdot B|/|B|)\rangle$")
+    c.set_ylabel(MEAN_EPS_B_PAPER)
     radius_axis(c, tables)
     mark_r200([a, b, c], tables)
     if tables:

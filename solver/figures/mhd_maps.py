@@ -4,20 +4,24 @@
 Colour limits. The paper's text gives no colour-bar limits, so each row has one fixed scale:
 for quantities the reference has (density, magnetic pressure) its minimum and maximum at that
 time, so that every panel of the row is on the grid code's scale; alpha_B on [0, 1] (the switch's
-range, alpha_B_max = 1); the divergence error eps_B = log10(h |div B|/|B|), already a logarithm,
-on a linear scale over [-4, 0] (from 1e-4 to 100 per cent of |B|)."""
+range, alpha_B_max = 1); the divergence error eps_B = log10(h_G |div B|/|B|), already a logarithm,
+on a linear scale over [-4, 0] (from 1e-4 to 100 per cent of |B|), in the paper's convention
+(h_G = 2h, solver.analysis.divb_error_paper), as the paper's Figs 2 and 4 are compared with."""
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..analysis import divb_error_paper
 from ..analysis.mhd_tests import read_maps, read_reference
+from . import EPS_B_PAPER
 
 REFERENCE_LABEL = "Athena++"
 QUANTITY = {  # map name: (colour-bar label, colour map, reference dataset or None)
     "rho": (r"$\rho$", "viridis", "rho"),
     "pmag": (r"$B^2/2$", "inferno", "Pmag"),
     "alpha_B": (r"$\alpha_B$", "cividis", None),
-    "divb_error": (r"$\epsilon_B = \log_{10}(h\,|\nabla\cdot B|/|B|)$", "magma", None),
+    "divb_error": (EPS_B_PAPER, "magma", None),
 }
+SHOWN = {"divb_error": divb_error_paper}  # the map's values -> the values drawn
 FIXED_LIMITS = {"alpha_B": (0.0, 1.0), "divb_error": (-4.0, 0.0)}
 
 
@@ -45,7 +49,8 @@ def map_grid(maps, quantities, reference=None, panel=2.6, suptitle=None):
         im = None
         for col, (arr, attrs) in enumerate(tables):
             ax = axes[row, col]
-            im = ax.imshow(arr[name], origin="lower", extent=tuple(attrs["extent"]), cmap=cmap,
+            im = ax.imshow(SHOWN.get(name, np.asarray)(arr[name]), origin="lower",
+                           extent=tuple(attrs["extent"]), cmap=cmap,
                            vmin=vmin, vmax=vmax, interpolation="nearest")
             if row == 0:
                 ax.set_title(attrs["label"], fontsize=10)

@@ -2,16 +2,20 @@
 parameter sigma (log axis, the paper's range 0.2-5), one row per setup (Orszag-Tang vortex at
 t_end: mean divergence error and magnetic energy; cluster at z = 0: mean divergence error and
 eps_mag inside r200, central |B|), the paper's choice sigma = 1 dashed. Each row is a subfigure
-as wide as the figure, so rows with fewer quantities leave no empty panel."""
+as wide as the figure, so rows with fewer quantities leave no empty panel. The sweep goes beyond
+the paper, so its divergence error is ours (h Monaghan's, support 2h, as in the Phantom / Tricco
+& Price literature; the paper's convention would read 0.30 higher)."""
 import matplotlib.pyplot as plt
 import pandas as pd
 
 from . import log_ticks, save
 
 PANELS = {  # setup: [(column, label, log y)]
-    "orszag_tang": [("mean_log_divb_error", r"$\langle\log_{10}(h|\nabla\cdot B|/|B|)\rangle$",
+    "orszag_tang": [("mean_log_divb_error",
+                     r"$\langle\log_{10}(h|\nabla\cdot B|/|B|)\rangle$, support $2h$",
                      False), ("magnetic_energy", r"$E_{\rm mag}$ (code units)", True)],
-    "cluster": [("mean_log_divb_error", r"$\langle\log_{10}(h|\nabla\cdot B|/|B|)\rangle_{r_{200}}$",
+    "cluster": [("mean_log_divb_error",
+                 r"$\langle\log_{10}(h|\nabla\cdot B|/|B|)\rangle_{r_{200}}$, support $2h$",
                  False), ("emag_erg_cm3", r"$\epsilon_{\rm mag}(<r_{200})$ [erg cm$^{-3}$]", True),
                 ("central_B_gauss", r"$|B|(<0.1\,r_{200})$ [G]", True)],
 }
