@@ -98,7 +98,7 @@ def bench(ndim, n_target, mhd, repeat=3, seed=0):
         if mhd:
             timed("switch", lambda: update_resistivity_switch(
                 targets, np.full(n, 1e-4), st.h, st.rho, st.B, st.divB, curl, gradb, st.u,
-                st.B, st.gamma, st.alpha_B, TP13, 1.0))
+                st.B, st.gamma, st.alpha_B, TP13, 1.0, True))
         timed("forces", lambda: sph_forces(
             targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega, st.alpha,
             st.alpha_u, st.B, st.psi, st.alpha_B, st.divB, st.divv, st.frozen, box.size,

@@ -165,7 +165,8 @@ class Simulation:
         if self.mhd and self.switch:
             update_resistivity_switch(targets, s.ti_step[targets] * self.dt_tick, s.h, s.rho,
                                       s.B_pred, s.divB, curl, gradb, s.u, s.B, s.gamma,
-                                      s.alpha_B, self.switch, p["alpha_B_max"])
+                                      s.alpha_B, self.switch, p["alpha_B_max"],
+                                      p["pm05_decay"] == "fast")
         sph_forces(targets, *lists, s.pos, s.vel_pred, s.mass, s.u_pred, s.h, s.rho, s.omega,
                    s.alpha, s.alpha_u, s.B_pred, s.psi_pred, s.alpha_B, s.divB, s.divv, s.frozen,
                    box.size, box.periodic, box.ndim, s.gamma, self.mhd, self.resistivity,

@@ -62,6 +62,8 @@ COMMON = {
     "cleaning": Key(None, "null (the scheme's), true or false", optional(boolean)),
     "alpha_B_max": Key(1.0, "a number in (0, 10] (resistivity switch ceiling)",
                        number(0, 10, lo_open=True)),
+    "pm05_decay": Key("sound", "sound (tau = h/(0.2 c_s), the viscosity's, as the paper ran) or "
+                      "fast (Price & Monaghan 2005: tau = h/(0.2 v_M))", one_of("sound", "fast")),
     "alpha_B_constant": Key(0.5, "a number >= 0 (alpha_B of 'constant' without eta)", number(0)),
     "eta": Key(None, "null or a number >= 0 (physical resistivity, code units)",
                optional(number(0))),

@@ -81,6 +81,19 @@ def test_uniform_field_on_lattice(lattice, scheme):
         assert np.all(st.alpha_B < 0.3)  # decaying towards 0 (no source)
 
 
+@pytest.mark.parametrize("decay", ["sound", "fast"])
+def test_pm05_decays_on_the_chosen_speed(decay):
+    """With no source (a uniform field) PM05's alpha_B decays over the step as
+    alpha_B = 0.3 exp(-0.2 v dt/h), v the sound speed c (pm05_decay: sound, the default) or the
+    fast speed sqrt(c^2 + B^2/rho) (fast); here v_M/c = 1.16 and the two differ by 9e-4, nine
+    orders above the bound of 1e-12 (the closed form is evaluated in another order)."""
+    ndim, make = LATTICES["2d-hexagonal"]
+    st = evaluate(make_state(make(), ndim, B_UNIFORM), "pm05_cleaned", ndim, pm05_decay=decay)
+    c2 = st.gamma * (st.gamma - 1.0) * st.u
+    v = np.sqrt(c2 + (np.sum(st.B ** 2, axis=1) / st.rho if decay == "fast" else 0.0))
+    assert np.allclose(st.alpha_B, 0.3 * np.exp(-0.2 * v * 1e-3 / st.h), rtol=1e-12, atol=0)
+
+
 def jittered_lattice(ndim, n, amount, seed=1):
     rng = np.random.default_rng(seed)
     pos = hexagonal(n, [0.0, 0.0], [1.0, 1.0]) if ndim == 2 else cubic([n] * 3, [0.0] * 3,

@@ -15,7 +15,7 @@ RUNS = {  # name: (scheme, extra parameters)
     "tp13_cleaned": ("tp13_cleaned", {}),
     "standard_no_borve": ("standard", {"beta_borve": 0.0}),
 }
-C_DECAY = 0.2  # switches.DECAY_C: PM05's alpha_B relaxes on tau = h/(C v_M)
+C_DECAY = 0.2  # switches.DECAY_C: PM05's alpha_B relaxes on tau = h/(C c)
 
 
 pytestmark = pytest.mark.usefixtures("serial")  # tests/conftest.py
@@ -50,33 +50,29 @@ def test_cleaning_lowers_the_divergence_error(ot):
 
 
 def switch_regions(snap):
-    """alpha_B, a mask of particles away from shocks and the ratio v_A/v_M of each particle.
+    """alpha_B, a mask of particles away from shocks and the ratio v_A/c of each particle
+    (c the sound speed, PM05's decay speed: switches.py, pm05_decay).
 
     Away from shocks: the viscosity switch at its floor (alpha_AV < 0.52 with alpha_min = 0.5:
     no compression for several decay times h/(0.2 c); half of the particles at t = 1)."""
     g = snap["Gamma"]
     b2 = np.sum(snap["MagneticField"] ** 2, axis=1)
-    c2 = g * (g - 1.0) * snap["InternalEnergy"]
-    va = np.sqrt(b2 / snap["Density"])
-    return snap["AlphaB"], snap["AlphaAV"] < 0.52, va / np.sqrt(c2 + va ** 2)
+    c = np.sqrt(g * (g - 1.0) * snap["InternalEnergy"])
+    return snap["AlphaB"], snap["AlphaAV"] < 0.52, np.sqrt(b2 / snap["Density"]) / c
 
 
 def test_resistivity_switches_away_from_shocks(ot):
     """Away from shocks both switches scale with h |grad B|: TP13 sets alpha_B = h|grad B|/|B|
-    and PM05 relaxes to alpha_B = |curl B| h/(C sqrt(rho) v_M), so PM05/TP13 = (|curl B|/
-    |grad B|) (v_A/v_M)/C with C = 0.2 and |curl B|/|grad B| = 1.0 (measured median) in this
-    flow: the two cross where v_A/v_M = C. Where the field is dynamically important
-    (v_A/v_M > C: 55% of the quiet particles) TP13 applies less resistivity than PM05, the
-    paper's "less away from [shocks]": measured medians TP13 0.173, PM05 0.242 (ratio 0.71;
-    bound < 0.85). Where the field is weak (v_A/v_M < 0.1, 6-7% of all particles) TP13,
+    and PM05 relaxes to alpha_B = |curl B| h/(C sqrt(rho) c), so PM05/TP13 = (|curl B|/
+    |grad B|) (v_A/c)/C with C = 0.2 and |curl B|/|grad B| = 1.0 (measured median) in this
+    flow: the two cross where v_A/c = C. Where the field is dynamically important
+    (v_A/c > C: 57% of the quiet particles) TP13 applies less resistivity than PM05, the
+    paper's "less away from [shocks]": measured medians TP13 0.174, PM05 0.252 (ratio 0.69;
+    bound < 0.85). Where the field is weak (v_A/c < 0.1, 6% of all particles) TP13,
     normalised by |B|, applies more (the weak-field regime the paper is about): TP13 0.54,
-    PM05 0.22 (bound: ratio > 1.5). Over all quiet particles the two medians are equal at this
-    resolution (0.244, 0.244), so "TP13 below PM05 away from shocks" holds only with the
-    strong-field condition; at 128 per row, where 67-72% of the quiet particles are
-    strong-field, the plain medians are TP13 0.16, PM05 0.20. At the most compressed particles
-    (h|div v|/c in the top 5%) TP13 is lower too, 0.15 against 0.22: at 64 per row the t = 1
-    shocks are smeared to h|div v|/c < 0.11 and the jumps in B across them are too small to
-    raise TP13's alpha_B."""
+    PM05 0.21 (bound: ratio > 1.5). Over all quiet particles the two medians are about equal
+    at this resolution (TP13 0.244, PM05 0.249), so "TP13 below PM05 away from shocks" holds
+    only with the strong-field condition."""
     ab_pm, quiet_pm, r_pm = switch_regions(ot["pm05_cleaned"][0])
     ab_tp, quiet_tp, r_tp = switch_regions(ot["tp13_cleaned"][0])
     strong_pm, strong_tp = quiet_pm & (r_pm > C_DECAY), quiet_tp & (r_tp > C_DECAY)
