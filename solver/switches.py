@@ -57,9 +57,9 @@ def update_switches(targets, dt, h, u, divv, lap_u, alpha, alpha_u, frozen, gamm
 @njit(cache=True, parallel=True)
 def update_resistivity_switch(targets, dt, h, rho, B, divB, curlB, gradB_norm, u, B_vm, gamma,
                               alpha_B, switch, alpha_B_max, decay_fast):
-    """alpha_B of the targets; PM05's decay speed v_M = sqrt(c^2 + |B_vm|^2/rho) (State.fast_speed's,
-    taken here for the targets alone: at 1% active a fast speed of every particle was O(N) per
-    step) if decay_fast, else the sound speed c (parameter pm05_decay)."""
+    """alpha_B of the targets. PM05's decay speed: the sound speed c (parameter pm05_decay), or
+    if decay_fast v_M = sqrt(c^2 + |B_vm|^2/rho) (State.fast_speed's, taken here for the
+    targets alone: at 1% active a fast speed of every particle was O(N) per step)."""
     for t in prange(targets.shape[0]):
         i = targets[t]
         b = np.sqrt(B[i, 0] ** 2 + B[i, 1] ** 2 + B[i, 2] ** 2)
