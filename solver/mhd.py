@@ -23,9 +23,14 @@ Hyperbolic cleaning (Tricco & Price 2012; the paper's eqs 4-7), v_M = sqrt(c^2 +
     (grad psi)^S_i = rho_i sum_j m_j [psi_i G_i/rho_i^2 + psi_j G_j/rho_j^2],
     dpsi_i/dt = -v_M^2 (div B)_i - sigma v_M psi_i/h_i - psi_i (div v)_i/2.
 The pair terms are ``mhd_pair``; the loop over pairs that calls it with the hydro terms is
-forces.sph_forces.
+forces.sph_forces. ``applied_resistivity`` is the eta the artificial term amounts to.
 """
-from numba import njit
+import numpy as np
+from numba import njit, prange
+
+from .hydro import fast_speed
+from .kernels import kernel_f_hinv
+from .tree import min_image
 
 
 RESIST_NONE, RESIST_ARTIFICIAL, RESIST_PHYSICAL = 0, 1, 2
@@ -69,3 +74,60 @@ def mhd_pair(mj, ex, ey, ez, w, dvx, dvy, dvz, bix, biy, biz, bjx, bjy, bjz, b2i
         dby -= gp * ey
         dbz -= gp * ez
     return ax, ay, az, borve, dbx, dby, dbz, du
+
+
+@njit(cache=True, parallel=True)
+def applied_resistivity(targets, offsets, counts, nbrs, pos, vel, mass, h, rho, omega, u, B,
+                        alpha_B, gamma, size, periodic, ndim):
+    """The physical resistivity eta_i that the artificial term applies to each target.
+
+    A pair's artificial term equals the physical-eta term above with
+        eta_ij = alpha_ij v_sig,B (F_i + F_j)/2 / rhobar^2 |r_ij| / (g_i + g_j),
+    g = F/(Omega rho^2): alpha_ij v_sig,B |r_ij|/2 at equal densities and Omega = 1, with the
+    pair's own signal speed as the force takes it. Per particle, the mean over its pairs
+    weighted by each pair's share of the diffusion of a smooth field,
+    w_ij = m_j (g_i + g_j) |r_ij| (B_ij grows with |r_ij|). No smoothing-length convention
+    enters: only the pair separation."""
+    nt = targets.shape[0]
+    out = np.zeros(nt)
+    gm1 = gamma - 1.0
+    for t in prange(nt):
+        i = targets[t]
+        hinv = 1.0 / h[i]
+        c2i = gamma * gm1 * max(u[i], 0.0)
+        b2i = B[i, 0] ** 2 + B[i, 1] ** 2 + B[i, 2] ** 2
+        gi_fac = 1.0 / (omega[i] * rho[i] * rho[i])
+        num = 0.0
+        den = 0.0
+        d = np.empty(3)
+        for a in range(offsets[t], offsets[t] + counts[t]):
+            j = nbrs[a]
+            r2 = 0.0
+            for k in range(3):
+                d[k] = min_image(pos[i, k] - pos[j, k], size[k], periodic[k])
+                r2 += d[k] * d[k]
+            rmax = 2.0 * max(h[i], h[j])
+            if r2 >= rmax * rmax or r2 == 0.0:
+                continue
+            r = np.sqrt(r2)
+            w = 0.0
+            bie = 0.0
+            bje = 0.0
+            for k in range(3):
+                w += (vel[i, k] - vel[j, k]) * d[k] / r
+                bie += B[i, k] * d[k] / r
+                bje += B[j, k] * d[k] / r
+            b2j = B[j, 0] ** 2 + B[j, 1] ** 2 + B[j, 2] ** 2
+            vfi = fast_speed(c2i, b2i, bie, 1.0 / rho[i])
+            vfj = fast_speed(gamma * gm1 * max(u[j], 0.0), b2j, bje, 1.0 / rho[j])
+            vsig = max(0.5 * (vfi + vfj) - 1.5 * w, 0.0)
+            fi = -kernel_f_hinv(r, hinv, ndim)
+            fj = -kernel_f_hinv(r, 1.0 / h[j], ndim)
+            rhobar = 0.5 * (rho[i] + rho[j])
+            g = fi * gi_fac + fj / (omega[j] * rho[j] * rho[j])
+            wij = mass[j] * g * r
+            num += mass[j] * 0.5 * (alpha_B[i] + alpha_B[j]) * vsig * 0.5 * (fi + fj) \
+                / (rhobar * rhobar) * r * r
+            den += wij
+        out[t] = num / den if den > 0.0 else 0.0
+    return out

@@ -99,10 +99,15 @@ def test_profiles_give_the_field_and_the_applied_resistivity(run):
     assert len(full) > 15
     np.testing.assert_allclose(full["B_gauss"], B_CODE * COSMO.magnetic_field_gauss, rtol=1e-12)
     np.testing.assert_allclose(full["mean_log_divb_error"], -2.0, atol=1e-9)
-    # PM05: eta = alpha_B v_sig h / 2 in cm^2/s, uniform here
+    # PM05: the eta the artificial term applies (exact on a lattice: test_mhd_operators), in
+    # cm^2/s. Here about alpha_B v_M h/2 with the snapshot's h: the gas is random, not relaxed,
+    # so the density pass's h follows its Poisson clumps and the pairs' geometry is not a
+    # lattice's (1.12 on the hexagonal one); measured 0.85-0.92 in the shells of >= 100
+    # particles, bound 0.75-1.25
     v_sig = np.sqrt(5 / 3 * 2 / 3 * 1e4 + B_CODE ** 2 / st.rho[0])
     eta = 0.5 * 0.2 * v_sig * st.h[0] * cluster.DIFFUSIVITY_CGS
-    np.testing.assert_allclose(full["eta_cm2_s"], eta, rtol=1e-12)
+    ratio = full["eta_cm2_s"][full["n_gas"] >= 100] / eta
+    assert ratio.between(0.75, 1.25).all(), ratio
     assert prof["r_over_r200"].iloc[-1] > 1
 
 

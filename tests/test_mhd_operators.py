@@ -4,6 +4,7 @@ through Simulation.forces (one density + force evaluation, every particle active
 import numpy as np
 import pytest
 
+from solver.analysis.cluster import artificial_eta
 from solver.integrate import Simulation
 from solver.params import validate
 from solver.setups.lattice import cubic, hexagonal
@@ -92,6 +93,38 @@ def test_pm05_decays_on_the_chosen_speed(decay):
     c2 = st.gamma * (st.gamma - 1.0) * st.u
     v = np.sqrt(c2 + (np.sum(st.B ** 2, axis=1) / st.rho if decay == "fast" else 0.0))
     assert np.allclose(st.alpha_B, 0.3 * np.exp(-0.2 * v * 1e-3 / st.h), rtol=1e-12, atol=0)
+
+
+def test_applied_resistivity_is_the_eta_of_the_artificial_term():
+    """A weak field B_y = 1e-4 sin(2 pi x) at rest on the 2D hexagonal lattice with alpha_B =
+    0.5 ('constant' without eta: the artificial term): its dB/dt equals the physical-eta term's
+    with eta = the applied resistivity of the Figs 7 and 10 profiles (analysis.cluster's
+    artificial_eta, mhd.applied_resistivity). The per-pair eta matches each pair exactly, and
+    each neighbour shell of the lattice is six-fold symmetric, so the weighting is exact for the
+    Laplacian; the sine's fourth-order term is what is left: measured 5e-6 of dB/dt at 32 per
+    row (2e-4 at 64, 8e-5 at 128), bound 1e-3, below (k h)^2/12 = 4e-3. The applied eta is
+    1.12 x alpha_B c h/2, the isotropic estimate the profiles used before."""
+    pos = hexagonal(32, [0.0, 0.0], [1.0, 1.0])
+
+    def sine(st):
+        st.B[:] = 0.0
+        st.B[:, 1] = 1e-4 * np.sin(2.0 * np.pi * st.pos[:, 0])
+        return st
+    art = evaluate(sine(make_state(pos, 2, B_UNIFORM)), "constant", 2)
+    p = validate({"setup": "operators", "scheme": "constant", "dimension": 2}, {}, {})
+    eta = artificial_eta(art, p)
+    assert np.ptp(eta) < 1e-6 * eta.mean()  # one eta: every particle sees the same pairs
+    phys = evaluate(sine(make_state(pos, 2, B_UNIFORM)), "constant", 2, eta=float(eta.mean()))
+    a, b = art.dBdt[:, 1], phys.dBdt[:, 1]
+    assert np.abs(a - b).max() < 1e-3 * np.abs(a).max()
+    c = np.sqrt(art.gamma * (art.gamma - 1.0) * art.u)
+    assert 1.0 < eta.mean() / np.mean(0.5 * art.alpha_B * c * art.h) < 1.3
+    # each particle its own eta (the tree order undone): alpha_B = 0.5 + 0.4 sin(2 pi y) makes
+    # eta_i follow alpha_B,i, up to alpha's mean over the neighbours (its curvature over 2h:
+    # measured 3.7%; a scrambled order gives 8x)
+    art.alpha_B[:] = 0.5 + 0.4 * np.sin(2.0 * np.pi * art.pos[:, 1])
+    varying = artificial_eta(art, p)
+    assert np.abs(varying / (eta.mean() * art.alpha_B / 0.5) - 1.0).max() < 0.1
 
 
 def jittered_lattice(ndim, n, amount, seed=1):

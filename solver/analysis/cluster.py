@@ -9,9 +9,10 @@
   progenitor of at least SO_MIN_PARTICLES is overdense is a row of NaN.
 * ``profiles_table``: radial profiles at z = 0 in logarithmic shells from 0.02 to 3 r200
   (Figs 7 and 10): the volume-weighted mean |B| (gauss), the mean alpha_B, the applied
-  resistivity eta (cm^2/s: the constant eta of ``constant``, else the artificial resistivity's
-  eta = alpha_B v_sig h / 2 with v_sig the fast speed, Price & Monaghan 2005 / Price 2012
-  eq. 184) and the mean divergence error.
+  resistivity eta (cm^2/s: the constant eta of ``constant``, else the eta the artificial
+  resistivity applies, pair by pair as the force takes it, about alpha_B v_sig,B |r_ij|/2 with
+  the pair's signal speed, averaged per particle: mhd.applied_resistivity; no smoothing-length
+  convention enters) and the mean divergence error.
 * ``emission_table``: synthetic X-ray and 1.4 GHz radio maps in the xy, xz and yz planes and
   the I_R - I_X fits (Fig. 11; ``emission.py``), about the same centre.
 * ``slices_table``: the xy slice through the halo centre (Figs 5, 6, 9), rendered from the gas
@@ -21,6 +22,7 @@
 Centres are shrinking-sphere centres (Power et al. 2003): at z = 0 of the finest dark matter
 (the zoomed halo), earlier of all particles about the progenitor's particles.
 """
+import dataclasses
 import json
 from pathlib import Path
 
@@ -29,9 +31,12 @@ import numpy as np
 import pandas as pd
 from astropy import units as u
 
-from .. import io
+from .. import io, mhd
 from ..cosmology import Cosmology
+from ..density import LIST_PAD, density_pass
+from ..params import COMMON
 from ..schemes import SCHEMES
+from ..tree import Tree
 from ..units import COSMO
 from . import emission, halos
 from .mhd_tests import divb_ratio
@@ -135,8 +140,29 @@ def applied_resistivity(state, params, idx):
         return np.full(len(idx), params["eta"] * DIFFUSIVITY_CGS)
     if scheme.resistivity == "none":
         return np.zeros(len(idx))
-    v_sig = state.fast_speed()[idx]
-    return 0.5 * state.alpha_B[idx] * v_sig * state.h[idx] * DIFFUSIVITY_CGS
+    return artificial_eta(state, params)[idx] * DIFFUSIVITY_CGS
+
+
+def artificial_eta(state, params):
+    """mhd.applied_resistivity of every gas particle (code units), on the pairs the force
+    loop takes: the snapshot's gas in tree order on a copy of the state, whose density pass
+    gives the lists and Omega (snapshots do not store it)."""
+    st = dataclasses.replace(state, arrays=dict(state.arrays))  # reorder() replaces arrays
+    box, n_gas = st.box, st.n_gas
+    tree = Tree(box.ndim, box.lo, box.size, box.periodic)
+    radius = 2.0 * LIST_PAD * st.h[:n_gas]
+    order = tree.build(st.pos[:n_gas], radius)
+    st.reorder(np.concatenate([order, np.arange(n_gas, st.n)]))
+    radius = radius[order]
+    tree.refit(st.pos[:n_gas], radius)
+    targets = np.arange(n_gas)
+    hfact, tol = (params.get(k, COMMON[k].default) for k in ("hfact", "h_tolerance"))
+    lists = density_pass(tree, st, targets, radius, hfact, tol)
+    eta = np.empty(n_gas)
+    eta[order] = mhd.applied_resistivity(targets, *lists, st.pos, st.vel, st.mass, st.h,
+                                         st.rho, st.omega, st.u, st.B, st.alpha_B, st.gamma,
+                                         box.size, box.periodic, box.ndim)
+    return eta
 
 
 def profiles_table(final):

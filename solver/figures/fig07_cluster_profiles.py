@@ -1,10 +1,10 @@
-"""Fig. 7: radial profiles of the galaxy cluster at z = 0 for the six schemes: the volume-
-weighted mean magnetic field amplitude |B| (top), the mean applied resistivity eta (middle; eta =
-alpha_B v_sig h / 2 of the switches, the fixed eta of Constant; schemes without resistivity,
-eta = 0, cannot be drawn on the log axis and are named above the panel instead) and the mean
-divergence error <log10(h_G |div B| / |B|)> in the paper's convention (h_G = 2h; bottom, linear,
-a dotted line where h_G |div B| equals |B|), in logarithmic shells of radius (kpc, log axis).
-Bins without gas are skipped; the dotted vertical line is r200."""
+"""Fig. 7: radial profiles of the galaxy cluster at z = 0 for the six schemes: the volume-weighted
+mean magnetic field amplitude |B| (top), the mean applied resistivity eta (middle; the eta the
+switches' artificial term applies, analysis.cluster.artificial_eta, the fixed eta of Constant;
+schemes without resistivity, eta = 0, cannot be drawn on the log axis and are named above the panel
+instead) and the mean divergence error <log10(h_G |div B| / |B|)> in the paper's convention (h_G =
+2h; bottom, linear, a dotted line where h_G |div B| equals |B|), in logarithmic shells of radius
+(kpc, log axis). Bins without gas are skipped; the dotted vertical line is r200."""
 import matplotlib.pyplot as plt
 
 from ..analysis import divb_error_paper

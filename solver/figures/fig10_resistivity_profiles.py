@@ -1,4 +1,5 @@
-"""Fig. 10: radial profiles of the applied resistivity eta (cm^2/s, log) of the cluster at z = 0
+"""Fig. 10: radial profiles of the applied resistivity eta (cm^2/s, log; for the switches the eta
+their artificial term applies, analysis.cluster.artificial_eta) of the cluster at z = 0
 in the standard-resolution runs (thin lines, the colours of Fig. 7) and in the higher-resolution
 PM05 cleaned run (thick line, squares), against radius (kpc, log). Schemes not drawn (no
 resistivity, eta = 0, or no gas in any bin) are named in the title. When both resolutions of a
