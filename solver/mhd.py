@@ -99,24 +99,21 @@ def applied_resistivity(targets, offsets, counts, nbrs, pos, vel, mass, h, rho, 
         gi_fac = 1.0 / (omega[i] * rho[i] * rho[i])
         num = 0.0
         den = 0.0
-        d = np.empty(3)
         for a in range(offsets[t], offsets[t] + counts[t]):
             j = nbrs[a]
-            r2 = 0.0
-            for k in range(3):
-                d[k] = min_image(pos[i, k] - pos[j, k], size[k], periodic[k])
-                r2 += d[k] * d[k]
+            dx = min_image(pos[i, 0] - pos[j, 0], size[0], periodic[0])
+            dy = min_image(pos[i, 1] - pos[j, 1], size[1], periodic[1])
+            dz = min_image(pos[i, 2] - pos[j, 2], size[2], periodic[2])
+            r2 = dx * dx + dy * dy + dz * dz
             rmax = 2.0 * max(h[i], h[j])
             if r2 >= rmax * rmax or r2 == 0.0:
                 continue
             r = np.sqrt(r2)
-            w = 0.0
-            bie = 0.0
-            bje = 0.0
-            for k in range(3):
-                w += (vel[i, k] - vel[j, k]) * d[k] / r
-                bie += B[i, k] * d[k] / r
-                bje += B[j, k] * d[k] / r
+            ex, ey, ez = dx / r, dy / r, dz / r
+            w = (vel[i, 0] - vel[j, 0]) * ex + (vel[i, 1] - vel[j, 1]) * ey \
+                + (vel[i, 2] - vel[j, 2]) * ez
+            bie = B[i, 0] * ex + B[i, 1] * ey + B[i, 2] * ez
+            bje = B[j, 0] * ex + B[j, 1] * ey + B[j, 2] * ez
             b2j = B[j, 0] ** 2 + B[j, 1] ** 2 + B[j, 2] ** 2
             vfi = fast_speed(c2i, b2i, bie, 1.0 / rho[i])
             vfj = fast_speed(gamma * gm1 * max(u[j], 0.0), b2j, bje, 1.0 / rho[j])
