@@ -31,11 +31,11 @@ from .density import LIST_PAD, density_pass
 from .forces import sph_forces
 from .mhd import RESIST_ARTIFICIAL, RESIST_NONE, RESIST_PHYSICAL
 from .schemes import RESISTIVITY_CODE, SCHEMES
+from .state import all_finite
 from .switches import update_resistivity_switch, update_switches
 from .timestep import (TICK_BITS, drift, due, kick, members, new_steps, next_end, predict,
                        wake_neighbours)
 from .tree import Tree
-from .state import all_finite
 from .units import COSMO
 
 REBUILD_EVERY = 8  # steps at least between Morton re-sorts while few are active (refits between)
@@ -96,10 +96,11 @@ class Simulation:
         """The SPH tree over the gas (particles [0, n_gas)); returns whether the gas was
         re-sorted. A Morton re-sort of the gas when many are active, or after REBUILD_EVERY
         steps once the gas updates since the last sort add up to a quarter of the gas; a refit
-        in between. A sort with the reordering of every
-        array costs about as much as N/30 particle updates (profiled: 26 ms for the reordering
-        at 1.1e5 particles), so amortised over N/4 updates it adds at most ~13% to an update,
-        where a sort every 8 steps at 1% active would add ~40%."""
+        in between. A sort with the reordering of every array costs about as much as N/30
+        particle updates (profiled: 26 ms for the reordering at 1.1e5 particles), so amortised
+        over N/4 updates it adds at most ~13% to an update, where a sort every 8 steps at 1%
+        active would add ~40%. Stops the run if a neighbour radius reaches half a periodic box,
+        where the minimum image would miss a neighbour's second copy."""
         s = self.state
         s.box.wrap(s.pos)
         gas = s.gas
@@ -136,8 +137,10 @@ class Simulation:
             targets = due(s.ti_begin, s.ti_step, ti_now)  # the sort permuted the gas
         gas_targets = targets[targets < s.n_gas]
         vsig, lap_u = self._vsig, self._lap_u
-        s.acc[targets[targets >= s.n_gas]] = 0.0  # the gas's come from sph_forces, after
-        if s.n_gas:  # the prediction from the old ones
+        # dark matter's acc is summed from zero; the gas's is set by sph_forces, after the
+        # prediction has read the old one
+        s.acc[targets[targets >= s.n_gas]] = 0.0
+        if s.n_gas:
             lists = self._sph_forces(gas_targets, vsig, lap_u, ti_now)
         else:
             lists = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))

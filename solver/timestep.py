@@ -172,7 +172,7 @@ def members(targets, offsets, counts, nbrs, seen):
     for t in range(targets.shape[0]):
         for a in range(offsets[t] - 1, offsets[t] + counts[t]):
             j = targets[t] if a < offsets[t] else nbrs[a]
-            out[n] = j  # branch-free: a shared neighbour is a coin toss for the predictor
+            out[n] = j  # kept (n advances) only if not seen before
             n += not seen[j]
             seen[j] = True
     out = out[:n]
@@ -183,10 +183,11 @@ def members(targets, offsets, counts, nbrs, seen):
 @njit(cache=True, parallel=True)
 def predict(idx, ti_now, dt_tick, vel, vel_pred, acc, u, u_pred, dudt, B, B_pred, dBdt, psi,
             psi_pred, dpsidt, ti_begin, ti_step):
-    """v, u, B and psi of the particles idx predicted at ti_now from their kick values, which
-    hold at the middle of their step: x_pred = x + (dx/dt) (ti_now - ti_begin - ti_step/2) dt_tick.
+    """v, u, B and psi of the particles idx predicted at ti_now. After the opening half kick x
+    holds x(t_begin) + (dx/dt) dt/2, so
+        x_pred = x + (dx/dt) (ti_now - ti_begin - ti_step/2) dt_tick.
     Only the particles whose pairs are summed need it (SWIFT's drift on demand): at 1% active,
-    predicting all N cost more than the targets' own forces (benchmarks/SPH.md)."""
+    the drift that predicted all N took as long as the targets' forces (benchmarks/SPH.md)."""
     for t in prange(idx.shape[0]):
         i = idx[t]
         tp = (ti_now - ti_begin[i] - 0.5 * ti_step[i]) * dt_tick
