@@ -39,4 +39,5 @@ rule all:
         zoom_products(config["scale"]),
         figures(cluster_figures()),
         figures(["sweep_sigma"]),
+        f"results/{config['scale']}/claims.csv",
     default_target: True

@@ -255,6 +255,20 @@ def test_slurm_profile_dry_run(copy):
     assert "run_cosmo" in run.stdout + run.stderr
 
 
+def test_scorecard(ci):
+    """The DAG scores every claim at the ci scale: each row has a verdict of the three, a reason
+    where it does not hold, and the summary names the file."""
+    card = pd.read_csv(ci / "claims.csv", keep_default_na=False)
+    assert len(card) >= 25
+    assert set(card["verdict"]) <= {"holds", "does not hold", "not comparable at this scale"}
+    assert ((card["reason"] == "") == (card["verdict"] == "holds")).all()
+    # the ci cluster (2e13 Msun) is not the paper's: its absolute amplitudes do not compare
+    lx = card[card["claim"].str.startswith("L_X,500")].iloc[0]
+    assert lx["verdict"] == "not comparable at this scale" and "M200" in lx["reason"]
+    assert "Scorecard of the paper's claims: results/ci/claims.csv" in \
+        (ci / "snakemake.out").read_text()
+
+
 def test_report(ci):
     """`snakemake --report` bundles every figure with its caption into one HTML file."""
     work = ci.parents[1]

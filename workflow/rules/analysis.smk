@@ -215,3 +215,26 @@ rule zeldovich_growth:
         "../envs/solver.yaml"
     script:
         "../scripts/table.py"
+
+
+rule claims:
+    """The reproduction scorecard (solver/analysis/claims.py): each checkable claim of the
+    paper with the paper's value, ours at this scale and the computed verdict."""
+    input:
+        unpack(claims_inputs),
+    output:
+        report("results/{scale}/claims.csv", caption="../report/claims.rst",
+               category="Scorecard"),
+    params:
+        module="claims",
+        table="claims_table",
+    log:
+        "results/{scale}/claims.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/solver.yaml"
+    script:
+        "../scripts/table.py"

@@ -256,6 +256,30 @@ def zoom_products(scale):
             f"results/{scale}/ics/standard/contamination.csv"]
 
 
+def claims_inputs(wc):
+    """The files the scorecard reads (solver/analysis/claims.measure's names), for the
+    configured schemes: the idealised MHD runs of Figs 1-4 and A1, the standard cluster runs'
+    histories and profiles, the high runs' slices and profiles, the high Cleaned emission."""
+    files = {}
+    for s in configured(MAP_SCHEMES):
+        files[f"ot_{s}"] = f"{run_dir(wc.scale, 'orszag_tang', s)}/final.h5"
+        files[f"blast_{s}"] = f"{run_dir(wc.scale, 'blast', s)}/final.h5"
+        files[f"st1b_{s}"] = f"{run_dir(wc.scale, 'shocktube_1b', s)}/shocktube_1b_profile.csv"
+    cluster = lambda res, s, name: (  # noqa: E731
+        f"{COSMO_RUN.format(scale=wc.scale, resolution=res, scheme=s, variant='')}/{name}")
+    for s in configured(COSMO_SCHEMES_ALL):
+        files[f"history_{s}"] = cluster("standard", s, "history.csv")
+        files[f"profiles_{s}"] = cluster("standard", s, "profiles.csv")
+        files.setdefault("gas_mass_from", cluster("standard", s, "final.h5"))
+    for s in configured(["cleaned", "pm05_cleaned"]):
+        files[f"high_slices_{s}"] = cluster("high", s, "slices.h5")
+        files[f"high_profiles_{s}"] = cluster("high", s, "profiles.csv")
+    if configured(["cleaned"]):
+        files["emission_maps"] = cluster("high", "cleaned", "emission.h5")
+        files["emission_fits"] = cluster("high", "cleaned", "emission_fit.csv")
+    return files
+
+
 def figures(names):
     """The PDF and PNG of each figure at the configured scale."""
     return expand("results/{scale}/figures/{name}.{ext}", scale=config["scale"], name=names,
