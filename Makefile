@@ -1,9 +1,11 @@
 # make reproduce: every figure at the configured scale (config/config.yaml; default laptop)
 # make test:      the test suite (includes the ci-scale workflow end to end)
+# make docs:      docs/figures/ (the paper's figures, PNG) and the README's scorecard, from
+#                 results/laptop/ (after make reproduce)
 VENV := .venv
 STAMP := $(VENV)/.installed
 
-.PHONY: reproduce test
+.PHONY: reproduce test docs
 
 $(STAMP): pyproject.toml
 	test -x $(VENV)/bin/python || python3 -m venv $(VENV)
@@ -15,3 +17,6 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -q
+
+docs: $(STAMP)
+	$(VENV)/bin/python -m solver.figures.docs results/laptop docs/figures README.md

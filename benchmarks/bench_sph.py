@@ -21,7 +21,7 @@ import numpy as np
 
 from solver.density import LIST_PAD, solve_density
 from solver.forces import sph_forces
-from solver.mhd import RESIST_ARTIFICIAL
+from solver.mhd import CLEAN_FAST, RESIST_ARTIFICIAL
 from solver.setups.glass import relax
 from solver.setups.lattice import hexagonal
 from solver.state import Box, State
@@ -102,7 +102,7 @@ def bench(ndim, n_target, mhd, repeat=3, seed=0):
         timed("forces", lambda: sph_forces(
             targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega, st.alpha,
             st.alpha_u, st.B, st.psi, st.alpha_B, st.divB, st.divv, st.frozen, box.size,
-            box.periodic, ndim, st.gamma, mhd, RESIST_ARTIFICIAL, 0.0, True, 1.0, True, 1.0,
+            box.periodic, ndim, st.gamma, mhd, RESIST_ARTIFICIAL, 0.0, CLEAN_FAST, 1.0, True, 1.0,
             st.acc, st.dudt, vsig, lap, st.dBdt, st.dpsidt))
     us = {k: 1e6 * v / n for k, v in best.items()}
     us["step"] = sum(v for k, v in us.items() if k not in ("sort", "refit"))

@@ -18,7 +18,7 @@ from numba import njit, prange
 
 from .hydro import fast_speed, hydro_pair
 from .kernels import kernel_f_hinv
-from .mhd import mhd_pair
+from .mhd import CLEAN_FAST, mhd_pair
 from .tree import CHUNK, min_image
 
 
@@ -131,8 +131,8 @@ def sph_forces(targets, offsets, counts, nbrs, pos, vel, mass, u, h, rho, omega,
                 dBdt[i, 1] = dby
                 dBdt[i, 2] = dbz
                 dpsidt[i] = 0.0
-                if cleaning:
-                    vm = np.sqrt(c2i + b2i * rhoi_inv)
+                if cleaning:  # mhd.py: CLEAN_FAST the local fast speed, CLEAN_SIGNAL max v_sig
+                    vm = np.sqrt(c2i + b2i * rhoi_inv) if cleaning == CLEAN_FAST else vmax
                     dpsidt[i] = -vm * vm * divB[i] - sigma * vm * psi[i] * hinv
                     if psi_divv:
                         dpsidt[i] -= 0.5 * psi[i] * divv[i]

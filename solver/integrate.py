@@ -29,7 +29,8 @@ from .cosmology import Cosmology
 from .pm import MeshGravity
 from .density import LIST_PAD, density_pass
 from .forces import sph_forces
-from .mhd import RESIST_ARTIFICIAL, RESIST_NONE, RESIST_PHYSICAL
+from .mhd import (CLEAN_FAST, CLEAN_NONE, CLEAN_SIGNAL, RESIST_ARTIFICIAL, RESIST_NONE,
+                  RESIST_PHYSICAL)
 from .schemes import RESISTIVITY_CODE, SCHEMES
 from .state import all_finite
 from .switches import update_resistivity_switch, update_switches
@@ -58,7 +59,9 @@ class Simulation:
         scheme = SCHEMES[params["scheme"]]
         self.mhd = scheme.mhd
         resistivity = params["resistivity"] or scheme.resistivity
-        self.cleaning = scheme.cleaning if params["cleaning"] is None else params["cleaning"]
+        cleaning = scheme.cleaning if params["cleaning"] is None else params["cleaning"]
+        self.cleaning = (CLEAN_NONE if not cleaning else
+                         CLEAN_SIGNAL if params["cleaning_speed"] == "signal" else CLEAN_FAST)
         self.switch = RESISTIVITY_CODE[resistivity] if resistivity in ("pm05", "tp13") else 0
         if resistivity == "none":
             self.resistivity = RESIST_NONE

@@ -19,9 +19,14 @@ alpha_B,j)/2, v_sig,B = max((v_f,i + v_f,j)/2 - 3/2 v_ij.rhat, 0) (GCD+):
     du_i/dt += -1/2 sum_j m_j alpha_ij v_sig,B |B_ij|^2 Fbar/rhobar^2  (the energy D removes).
 Physical resistivity eta (cosmological "constant" scheme; ndspmhd), K = [F_i/(Omega_i rho_i^2) +
 F_j/(Omega_j rho_j^2)]/r:  D_i = rho_i eta sum_j m_j B_ij K,  du_i/dt += -eta/2 sum_j m_j |B_ij|^2 K.
-Hyperbolic cleaning (Tricco & Price 2012; the paper's eqs 4-7), v_M = sqrt(c^2 + v_A^2):
+Hyperbolic cleaning (Tricco & Price 2012; the paper's eqs 4-7):
     (grad psi)^S_i = rho_i sum_j m_j [psi_i G_i/rho_i^2 + psi_j G_j/rho_j^2],
-    dpsi_i/dt = -v_M^2 (div B)_i - sigma v_M psi_i/h_i - psi_i (div v)_i/2.
+    dpsi_i/dt = -v_M^2 (div B)_i - sigma v_M psi_i/h_i - psi_i (div v)_i/2,
+with the cleaning speed v_M (parameter ``cleaning_speed``, code CLEAN_FAST or CLEAN_SIGNAL):
+``fast`` the local fast speed sqrt(c^2 + v_A^2) (Tricco & Price), ``signal`` the largest pair
+signal speed of the particle, max_j v_sig,ij >= the fast speed (the Courant's, so the timestep
+covers it): GCD+ takes v_M as the largest pair signal speed over its neighbours
+(../shared/notes/spmhd-methods.md, sec. 6), faster cleaning where the flow converges.
 The pair terms are ``mhd_pair``; the loop over pairs that calls it with the hydro terms is
 forces.sph_forces. ``applied_resistivity`` is the eta the artificial term amounts to.
 """
@@ -34,6 +39,7 @@ from .tree import min_image
 
 
 RESIST_NONE, RESIST_ARTIFICIAL, RESIST_PHYSICAL = 0, 1, 2
+CLEAN_NONE, CLEAN_FAST, CLEAN_SIGNAL = 0, 1, 2  # ``cleaning`` of mhd_pair and sph_forces
 
 
 @njit(cache=True, error_model="numpy")

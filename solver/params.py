@@ -60,6 +60,9 @@ COMMON = {
     "resistivity": Key(None, "null (the scheme's) or none, constant, pm05, tp13",
                        optional(one_of("none", "constant", "pm05", "tp13"))),
     "cleaning": Key(None, "null (the scheme's), true or false", optional(boolean)),
+    "cleaning_speed": Key("fast", "fast (v_M = sqrt(c^2 + v_A^2), Tricco & Price) or signal (the "
+                          "largest pair signal speed, as GCD+; solver/mhd.py)",
+                          one_of("fast", "signal")),
     "alpha_B_max": Key(1.0, "a number in (0, 10] (resistivity switch ceiling)",
                        number(0, 10, lo_open=True)),
     "pm05_decay": Key("sound", "sound (tau = h/(0.2 c_s), the viscosity's, as the paper ran) or "

@@ -107,7 +107,7 @@ def test_refined_ics_conserve_mass_and_split_gas(small_zoom):
     CFG, masks = small_zoom
     n0 = CFG["n_parent"]
     _, _, parent = build.parent(CFG, COSMO)
-    real, cells, st = build.zoom_ics(CFG, masks, [2, 4], COSMO)
+    _, _, st = build.zoom_ics(CFG, masks, [2, 4], COSMO)
     # every parent cell's mass is shared among its children: the same total mass
     assert st.mass.sum() == pytest.approx(parent.mass.sum(), rel=1e-12)
     # finest level: one gas and one DM particle a cell, masses (Om - Ob) : Ob
@@ -139,8 +139,9 @@ def test_refined_ics_conserve_mass_and_split_gas(small_zoom):
 def test_grafic_files_round_trip_with_the_cosmology(tmp_path, small_zoom):
     CFG, masks = small_zoom
     n0 = CFG["n_parent"]
-    real, cells, st = build.zoom_ics(CFG, masks, [2, 4], COSMO)
-    cluster.write_grafic(tmp_path, real, masks, COSMO, Z)
+    real, level_masks, st = build.zoom_ics(CFG, masks, [2, 4], COSMO)
+    cells = zoom.level_cells(real.grids, level_masks, n0)
+    cluster.write_grafic(tmp_path, real, level_masks, COSMO, Z)
     for level, g in enumerate(real.grids):
         hdr, fields = grafic.read_level(tmp_path / f"level_{level:03d}")
         assert (hdr["n1"], hdr["n2"], hdr["n3"]) == g.shape
@@ -175,8 +176,80 @@ def test_configuration_checks_name_the_key(small_zoom):
         build.check({**CFG, "factors": {"standard": [2, 3]}}, COSMO)
     with pytest.raises(ValueError, match="missing keys"):
         build.check({k: v for k, v in CFG.items() if k != "seed"}, COSMO)
+    with pytest.raises(ValueError, match="factors.high"):
+        build.check({**CFG, "factors": {"standard": [2], "high": [3]}}, COSMO)
+    with pytest.raises(ValueError, match="select_radii"):
+        build.check({**CFG, "select_factors": [2], "select_radii": []}, COSMO)
+    with pytest.raises(ValueError, match="search_radius"):
+        build.check({**CFG, "select_factors": [2], "select_radii": [0.2]}, COSMO)
+    with pytest.raises(ValueError, match="m200_tolerance"):
+        build.check({**CFG, "m200_tolerance": 0.0}, COSMO)
+    # a region that would not fit in the box with its margin is the whole periodic box
     big = np.ones((16,) * 3, bool) & zoom.sphere_mask(16)
-    with pytest.raises(zoom.ZoomError, match="larger than the box"):
-        zoom.zoom_grids([big], [2], 16)
+    assert zoom.zoom_grids([big], [2], 16)[1] == Grid(1, 2, (0, 0, 0), (32, 32, 32))
     with pytest.raises(zoom.ZoomError, match="leaves the parent sphere"):
         zoom.zoom_grids([np.ones((16,) * 3, bool)], [2], 16)
+
+
+def test_levels_are_dyadic():
+    m1, m2 = np.ones((4,) * 3, bool), np.zeros((4,) * 3, bool)
+    masks, factors = zoom.dyadic([m1, m2], [2, 8])
+    assert factors == [2, 4, 8] and masks[0] is m1 and masks[1] is m2 and masks[2] is m2
+    with pytest.raises(zoom.ZoomError, match="power of 2"):
+        zoom.dyadic([m1], [3])
+
+
+def test_high_zoom_keeps_the_standard_zooms_modes(small_zoom):
+    """The `high` zoom (2, 8) is the `standard` one (2, 4) plus smaller-scale modes: its finest
+    density contrast, averaged over each cell of the standard's finest level, equals the
+    standard's there, up to the taper band's modes (between 1/4 and 3/4 of the 4x level's
+    Nyquist wavenumber), which the 8x level draws in part from its own noise: measured 19% rms
+    of the density contrast. Drawing the 8x level straight from the 2x one (no level of 4, as
+    before zoom.dyadic) gives independent small scales: measured 89%."""
+    CFG, masks = small_zoom
+    std, _, _ = build.zoom_ics(CFG, masks, [2, 4], COSMO, gas=False)
+    high, _, _ = build.zoom_ics(CFG, masks, [2, 8], COSMO, gas=False)
+    gs, gh = std.grids[-1], high.grids[-1]
+    assert gh.factor == 2 * gs.factor
+    fine = high.fields[-1][:1]  # the density contrast
+    n = [v // 2 for v in gh.shape]
+    avg = fine.reshape(1, n[0], 2, n[1], 2, n[2], 2).mean(axis=(2, 4, 6))  # on the 4x grid
+    lo_h = np.array(gh.lo) // 2
+    lo = np.maximum(lo_h, gs.lo) + 8  # the common region, clear of both margins
+    hi = np.minimum(lo_h + n, np.array(gs.lo) + gs.shape) - 8
+    assert np.all(hi - lo >= 8)
+    a = avg[(slice(None),) + tuple(slice(a0 - o, h - o) for a0, h, o in zip(lo, hi, lo_h))]
+    b = std.fields[-1][:1][(slice(None),) + tuple(slice(a0 - o, h - o)
+                                                   for a0, h, o in zip(lo, hi, gs.lo))]
+    err = np.sqrt(((a - b) ** 2).sum(axis=0).mean() / (b ** 2).sum(axis=0).mean())
+    assert err < 0.3, err
+
+
+def test_selection_run_ids_trace_back_to_the_parent_cells():
+    """A selection run refined twice (2 then 4) about the centre: unique lattice IDs, the finest
+    particles where the config says, and each particle's parent cell (from its ID) the cell that
+    holds its position at z_start (the Zel'dovich displacement is a small part of a cell)."""
+    cfg = dict(box_mpc_h=96.0, n_parent=16, seed=3, z_start=Z, target_m200_msun=1e14,
+               refine_r200=[3], factors={"standard": [2]}, search_radius=0.4,
+               softening_fraction=0.025, B_comoving_gauss=1e-11, select_factors=[2, 4],
+               select_radii=[0.6, 0.5], candidates=2, m200_tolerance=0.1, clean_r200=3.0)
+    build.check(cfg, COSMO)
+    real, masks, st = build.parent(cfg, COSMO)
+    assert [g.factor for g in real.grids] == [1, 2, 4]
+    assert len(np.unique(st.ids)) == st.n
+    m = np.unique(st.mass)
+    assert len(m) == 3 and (st.mass == m[0]).sum() == masks[1].sum() * 64
+    cells = cluster.parent_cells(st.ids, 16, 4)
+    a = 1 / (1 + Z)
+    q = st.pos / a * COSMO.h / 1000 + 48.0  # comoving Mpc/h from the box corner
+    own = np.ravel_multi_index(tuple(np.floor(q / 6.0).astype(int).T % 16), (16,) * 3) + 1
+    assert np.mean(own == cells) > 0.9
+
+
+def test_the_first_qualifying_candidate_is_chosen():
+    ok = {"qualifies": True, "reason": ""}
+    bad = {"qualifies": False, "reason": "M200 = 1e14 Msun is -33.3% from the target"}
+    assert build.choose([bad, ok], 3) == 1
+    assert build.choose([bad], 3) is None
+    with pytest.raises(ValueError, match="none of the 2 candidate halos.*candidate 1: M200"):
+        build.choose([bad, bad], 2)

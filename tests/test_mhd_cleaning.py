@@ -116,3 +116,27 @@ def test_cleaning_only_dissipates_magnetic_energy(runs, sigma):
     q = dissipated(r)
     assert abs((total[-1] - total[0]) + q) < 0.03 * q
     assert abs((magpsi[-1] - magpsi[0]) + q) < 0.03 * q
+
+
+def test_the_signal_cleaning_speed_is_the_largest_pair_signal_speed():
+    """cleaning_speed 'signal' (GCD+'s choice, solver/mhd.py) puts v_M = max_j v_sig,ij (the
+    Courant's) into dpsi/dt = -v_M^2 div B - sigma v_M psi/h - psi div v/2, and 'fast' the local
+    sqrt(c^2 + v_A^2); in a converging flow the first exceeds the second. Both are checked
+    against the equation from the arrays of one force evaluation, to round-off."""
+    out = {}
+    for speed in ("fast", "signal"):
+        p, setup = resolve({"setup": "divb_blob", "scheme": "cleaned", "sigma": 0.3,
+                            "resolution": 24, "cleaning_speed": speed})
+        st = setup.make_state(p)
+        st.vel[:, :2] = -(st.pos[:, :2] - 0.5)  # converging: approaching pairs, v_sig > v_M
+        st.psi[:] = np.random.default_rng(1).normal(0.0, 0.1, st.n)
+        sim = Simulation(st, p)
+        sim.initialise()
+        out[speed] = (st.dpsidt.copy(), sim._vsig.copy(), st.fast_speed(), st.divB.copy(),
+                      st.divv.copy(), st.psi.copy(), st.h.copy())
+    for speed, (dpsi, vsig, vfast, divb, divv, psi, h) in out.items():
+        vm = vsig if speed == "signal" else vfast
+        expect = -vm ** 2 * divb - 0.3 * vm * psi / h - 0.5 * psi * divv
+        np.testing.assert_allclose(dpsi, expect, rtol=1e-10, atol=1e-12 * np.abs(expect).max())
+    vsig, vfast = out["signal"][1], out["signal"][2]
+    assert np.all(vsig >= vfast * (1 - 1e-12)) and np.median(vsig / vfast) > 1.05

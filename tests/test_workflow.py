@@ -269,6 +269,23 @@ def test_scorecard(ci):
         (ci / "snakemake.out").read_text()
 
 
+def test_docs_from_a_finished_dag(ci, tmp_path):
+    """`make docs` copies the paper's figures and writes the scorecard table into claims.md and
+    between the README's markers, keeping the rest of the README."""
+    from solver.figures import docs
+    readme = tmp_path / "README.md"
+    readme.write_text(f"intro\n{docs.SCORECARD_BEGIN}\nold\n{docs.SCORECARD_END}\nrest\n")
+    docs.write(ci, tmp_path / "figures", readme)
+    assert sorted(p.stem for p in (tmp_path / "figures").glob("*.png")) == \
+        sorted(docs.PAPER_FIGURES)
+    card = pd.read_csv(ci / "claims.csv", keep_default_na=False)
+    table = (tmp_path / "figures" / "claims.md").read_text()
+    assert table.count("\n| ") == len(card) + 1  # the header and a row per claim
+    text = readme.read_text()
+    assert text.startswith("intro\n") and text.endswith("rest\n") and "old" not in text
+    assert table in text
+
+
 def test_report(ci):
     """`snakemake --report` bundles every figure with its caption into one HTML file."""
     work = ci.parents[1]

@@ -52,8 +52,10 @@ idealized:
 # ln a and 2x by the gravity criterion than the defaults)
 zoom:
   ics: {box_mpc_h: 48.0, n_parent: 24, seed: 1, z_start: 60.0, target_m200_msun: 2.0e+13,
-        refine_r200: [3], factors: {standard: [2], high: [3]}, search_radius: 0.5,
-        softening_fraction: 0.025, B_comoving_gauss: 1.0e-11}
+        refine_r200: [3], factors: {standard: [2], high: [4]}, search_radius: 0.5,
+        softening_fraction: 0.025, B_comoving_gauss: 1.0e-11,
+        select_factors: [2], select_radii: [0.6], candidates: 3,
+        m200_tolerance: 0.1, clean_r200: 3.0}
   job: {threads: 1, resources: {mem_mb: 2000, runtime: 5}}
   parent:
     params: {max_dlna: 0.05, eta_grav: 0.1}

@@ -54,7 +54,9 @@ idealized:
 zoom:
   ics: {box_mpc_h: 200.0, n_parent: 256, seed: 1, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
-        softening_fraction: 0.0229, B_comoving_gauss: 1.0e-11}
+        softening_fraction: 0.0229, B_comoving_gauss: 1.0e-11,
+        select_factors: [], select_radii: [], candidates: 3,
+        m200_tolerance: 0.1, clean_r200: 3.0}
   job: {threads: 8, resources: {mem_mb: 64000, runtime: 240}}
   parent:
     params: {pm_mesh: 256}

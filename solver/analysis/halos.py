@@ -315,7 +315,8 @@ def find_halo(pos, mass, rho_ref, target_mass, linking_length, region_centre=Non
 
         centre (3,), r200, m200, n200 (particles within r200), fof_label, fof_size, fof_mass,
         members (indices of the FOF group's particles), n_candidates, candidate_labels,
-        candidate_m200 (every candidate's M200, by label).
+        candidate_m200 (every candidate's M200, by label), ranked (every candidate as a dict
+        centre, r200, m200, n200, fof_label, nearest the target first).
 
     M200 is found from the particles within a ball about the centre, grown until it holds the
     crossing; a group about whose centre the mean density does not reach delta * rho_ref within
@@ -371,4 +372,7 @@ def find_halo(pos, mass, rho_ref, target_mass, linking_length, region_centre=Non
     return {"centre": centre, "r200": r200, "m200": m200, "n200": int(n200),
             "fof_label": g, "fof_size": len(members), "fof_mass": fof_mass, "members": members,
             "n_candidates": len(cand), "candidate_labels": np.array([c[0] for c in cand]),
-            "candidate_m200": m200s}
+            "candidate_m200": m200s,
+            "ranked": [{"centre": cand[i][1], "r200": cand[i][2], "m200": cand[i][3],
+                        "n200": int(cand[i][4]), "fof_label": cand[i][0]}
+                       for i in np.argsort(np.abs(np.log(m200s / target_mass)), kind="stable")]}

@@ -39,7 +39,12 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
     """The particle state at redshift z: one particle a cell of ``cells`` (per level, a boolean
     array on its region), gas split off the finest level when ``gas``. IDs are 1 + the cell's
     flat level-0 index when ``ids == 'parent'`` (single-level parent), else a running number
-    (gas first)."""
+    (gas first).
+
+    ``ids == 'lattice'`` (dark matter only) numbers each cell by its lowest-corner descendant on
+    the finest level's global grid: 1 + (i n + j) n + k, n = n0 F_finest. So the IDs of a
+    multi-level selection run trace back to their level-0 cells (``parent_cells``), and a
+    single-level parent's are 1 + the cell's flat index."""
     a = 1.0 / (1.0 + z)
     H, f = cosmo.hubble(z), cosmo.growth_rate(z)
     rho_m = cosmo.omega_m * cosmo.rho_crit(0.0)  # comoving mean matter density
@@ -69,8 +74,17 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
         st.mass[s] = m
         st.soft[s] = soft
         i += len(q)
-    if ids == "parent":
-        st.ids[:] = 1 + np.flatnonzero(cells[0].ravel())
+    if ids == "lattice":
+        if gas:
+            raise ValueError("lattice IDs are for dark-matter-only states")
+        finest = real.grids[-1].factor
+        n_fine = real.n0 * finest
+        parts_ids = []
+        for g, c in zip(real.grids, cells):
+            r = finest // g.factor
+            idx = [((lo + i) * r) % n_fine for lo, i in zip(g.lo, np.nonzero(c))]
+            parts_ids.append(1 + (idx[0] * n_fine + idx[1]) * n_fine + idx[2])
+        st.ids[:] = np.concatenate(parts_ids)
     else:
         st.ids[:] = 1 + np.arange(n)
     if n_gas:
@@ -83,6 +97,14 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
         st.B[g, 0] = COSMO.to_code(B_comoving_gauss * u.G) / a ** 2
     st.time = cosmo.time(z)
     return st
+
+
+def parent_cells(ids, n0, finest):
+    """The level-0 cells (1 + flat index) of particles with lattice IDs on a finest grid of
+    factor ``finest`` (``make_state(..., ids='lattice')``)."""
+    n_fine = n0 * finest
+    i, j, k = np.unravel_index(np.asarray(ids, np.int64) - 1, (n_fine,) * 3)
+    return 1 + np.ravel_multi_index((i // finest, j // finest, k // finest), (n0,) * 3)
 
 
 def write_grafic(folder, real, masks, cosmo, z):

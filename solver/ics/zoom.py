@@ -6,9 +6,14 @@ The parent is the sphere of comoving radius box/2 inscribed in the periodic pare
 index, so the particles of the evolved parent trace back to their cells. A zoom level l refines
 the level-0 cells of its mask by the cumulative factor F_l (2 and 4 for `standard`, 2 and 8 for
 `high`: 8x, 64x and 512x lower masses); its region is the mask's bounding cube plus MARGIN cells
-of level l-1 (solver/ics/grf.py). A particle sits at every cell centre of the finest level whose
-mask holds the cell: level 0 fills the sphere outside mask 1, level l the cells of mask l
-outside mask l+1.
+of level l-1 (solver/ics/grf.py), or the whole periodic box where that would not fit. A particle
+sits at every cell centre of the finest level whose mask holds the cell: level 0 fills the
+sphere outside mask 1, level l the cells of mask l outside mask l+1.
+
+The noise hierarchy is dyadic (``dyadic``): a factor of 8 after 2 is reached through a level of
+4 on the same mask, which carries no particles. So every resolution of a zoom, and the
+selection run, draws the same noise on the levels they share: the `high` zoom is the `standard`
+one plus smaller-scale modes, the same halo.
 """
 import numpy as np
 from scipy import ndimage
@@ -50,10 +55,34 @@ def lagrangian_mask(ids, n0, dilate=1):
     return ndimage.binary_fill_holes(mask)
 
 
+def dyadic(masks, factors):
+    """The levels (masks, cumulative factors) of refinements by ``factors``, each a power of 2,
+    with a level for every power of 2 in between on the mask of the next refinement: [2, 8]
+    becomes [2, 4, 8], levels 4 and 8 on the same mask (4 is then noise only)."""
+    out_masks, out_factors, prev = [], [], 1
+    for mask, factor in zip(masks, factors):
+        if factor & (factor - 1) or factor <= prev:
+            raise ZoomError(f"refinement factor {factor} is not a power of 2 above {prev}: the "
+                            f"levels share one dyadic noise hierarchy")
+        while prev < factor:
+            prev *= 2
+            out_masks.append(mask)
+            out_factors.append(prev)
+    return out_masks, out_factors
+
+
+def sphere_within(n0, fraction):
+    """Level-0 cells whose centres lie within ``fraction`` of the parent sphere's radius."""
+    c = (np.arange(n0) + 0.5) - 0.5 * n0
+    x, y, z = np.meshgrid(c, c, c, indexing="ij", sparse=True)
+    return x ** 2 + y ** 2 + z ** 2 < (fraction * 0.5 * n0) ** 2
+
+
 def zoom_grids(masks, factors, n0):
     """Grids for level 0 and one level per (mask, cumulative factor), nested (mask l+1 inside
-    mask l). The masks must lie inside the parent sphere; a region (which may reach beyond the
-    sphere: the noise is periodic) must not exceed the box. Otherwise a ZoomError."""
+    mask l). The masks must lie inside the parent sphere, otherwise a ZoomError. A region is
+    the mask's bounding cube with MARGIN cells of the level before (it may reach beyond the
+    sphere: the noise is periodic), or the whole periodic box where that would exceed it."""
     grids = [parent_grid(n0)]
     sphere = sphere_mask(n0)
     for level, (mask, factor) in enumerate(zip(masks, factors), start=1):
@@ -75,11 +104,10 @@ def zoom_grids(masks, factors, n0):
         if not sphere[mask].all():
             raise ZoomError(f"level {level}: the refined region leaves the parent sphere (a "
                             f"smaller halo, or a larger parent box)")
-        if (hi - lo).max() > n0 * prev:
-            raise ZoomError(f"level {level}: the refined region with its margin of {MARGIN} "
-                            f"cells ({(hi - lo).max() / prev:.0f} parent cells) is larger than "
-                            f"the box ({n0} cells)")
         r = factor // prev
+        if (hi - lo).max() >= n0 * prev:  # the whole box: one periodic FFT, no margin needed
+            grids.append(Grid(level, factor, (0, 0, 0), (n0 * factor,) * 3))
+            continue
         grids.append(Grid(level, factor, tuple(int(v) for v in lo * r),
                           tuple(int(v) for v in (hi - lo) * r)))
     return grids

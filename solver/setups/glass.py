@@ -5,6 +5,7 @@ import numpy as np
 
 from ..density import LIST_PAD, density_pass
 from ..forces import sph_forces
+from ..mhd import CLEAN_NONE
 from ..state import Box, State
 from ..tree import Tree
 
@@ -31,7 +32,7 @@ def relax(n, ndim, steps=60, seed=0, hfact=1.2, step_factor=0.2):
         lists = density_pass(tree, st, targets, radius, hfact, 1e-6)
         sph_forces(targets, *lists, st.pos, st.vel, st.mass, st.u, st.h, st.rho, st.omega,
                    st.alpha, st.alpha_u, st.B, st.psi, st.alpha_B, st.divB, st.divv, st.frozen,
-                   box.size, box.periodic, ndim, st.gamma, False, 0, 0.0, False, 1.0, False, 0.0,
+                   box.size, box.periodic, ndim, st.gamma, False, 0, 0.0, CLEAN_NONE, 1.0, False, 0.0,
                    st.acc, st.dudt, scratch, scratch, st.dBdt, st.dpsidt)
         st.pos += step_factor * st.acc * (st.h[:, None] / c) ** 2
     box.wrap(st.pos)

@@ -1,6 +1,7 @@
 """Paths, wildcards and the run table (config/scales/{scale}.yaml) shared by every rule file."""
 import contextlib
 import functools
+import json
 import os
 from pathlib import Path
 
@@ -10,6 +11,7 @@ from snakemake.exceptions import WorkflowError
 
 from solver import __version__ as SOLVER_VERSION
 from solver.ics.build import check as zoom_check
+from solver.ics.build import choose as choose_candidate
 from solver.params import NUMBER, load_yaml
 
 SCALE_SCHEMA = str(Path(workflow.basedir) / "workflow/schemas/scale.schema.yaml")
@@ -189,6 +191,26 @@ def zoom_run_entry(wc):
               "z_start": zoom_entry(wc)["ics"]["z_start"], "z_end": 0.0,
               "output_redshifts": [0.0], **entry["params"]}
     return {"params": params, "threads": entry["threads"], "resources": entry["resources"]}
+
+
+def chosen_candidate(wc):
+    """The verdicts up to the first qualifying candidate (build.choose), its masks and its
+    contamination table; each next candidate's zoom runs only once the one before has failed."""
+    found = checkpoints.zoom_candidates.get(scale=wc.scale).output.candidates
+    n = len(json.loads(Path(found).read_text()))
+    verdicts = []
+    for k in range(n):
+        out = checkpoints.zoom_verdict.get(scale=wc.scale, k=k).output
+        verdicts.append(out.verdict)
+        try:
+            chosen = choose_candidate([json.loads(Path(v).read_text()) for v in verdicts], n)
+        except ValueError as err:
+            raise WorkflowError(f"config/scales/{wc.scale}.yaml: {err}") from None
+        if chosen is not None:
+            return {"verdicts": verdicts, "masks": f"{ICS.format(scale=wc.scale)}/candidates",
+                    "contamination": out.contamination}
+    raise WorkflowError(f"config/scales/{wc.scale}.yaml: the selection run has no halo near "
+                        f"the target")
 
 
 def output_redshifts(z_max, n):

@@ -19,7 +19,8 @@ properties:
         type: object
         additionalProperties: false
         required: [box_mpc_h, n_parent, seed, z_start, target_m200_msun, refine_r200, factors,
-                   search_radius, softening_fraction, B_comoving_gauss]
+                   search_radius, softening_fraction, B_comoving_gauss, select_factors,
+                   select_radii, candidates, m200_tolerance, clean_r200]
         properties:
           box_mpc_h: {type: number, exclusiveMinimum: 0}
           n_parent: {type: integer, minimum: 8}
@@ -40,6 +41,11 @@ properties:
           search_radius: {type: number, exclusiveMinimum: 0, maximum: 1}
           softening_fraction: {type: number, exclusiveMinimum: 0}
           B_comoving_gauss: {type: number}
+          select_factors: {type: array, items: {type: integer, minimum: 2}}
+          select_radii: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1}}
+          candidates: {type: integer, minimum: 1}
+          m200_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
+          clean_r200: {type: number, exclusiveMinimum: 0}
       job:
         type: object
         required: [threads, resources]
