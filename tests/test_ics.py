@@ -232,7 +232,8 @@ def test_selection_run_ids_trace_back_to_the_parent_cells():
     cfg = dict(box_mpc_h=96.0, n_parent=16, seed=3, z_start=Z, target_m200_msun=1e14,
                refine_r200=[3], factors={"standard": [2]}, search_radius=0.4,
                softening_fraction=0.025, B_comoving_gauss=1e-11, select_factors=[2, 4],
-               select_radii=[0.6, 0.5], candidates=2, m200_tolerance=0.1, clean_r200=3.0)
+               select_radii=[0.6, 0.5], candidates=2, m200_tolerance=0.1, clean_r200=3.0,
+               mask_dilation=1)
     build.check(cfg, COSMO)
     real, masks, st = build.parent(cfg, COSMO)
     assert [g.factor for g in real.grids] == [1, 2, 4]

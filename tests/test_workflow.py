@@ -156,18 +156,25 @@ def test_gravity_validations(ci):
 
 
 def test_zoom_chain(ci):
-    """ICs -> parent run -> halo -> both resolutions' zoom ICs (particles and GRAFIC levels) ->
-    DM-only check run -> contamination table."""
+    """Selection run -> candidates -> each candidate's DM-only zoom until one qualifies ->
+    halo.json and masks -> both resolutions' zoom ICs (particles and GRAFIC levels, one a
+    power of 2: zoom.dyadic) -> the chosen zoom's contamination table."""
     cfg = yaml.safe_load((REPO / "config/scales/ci.yaml").read_text())["zoom"]["ics"]
     halo = json.loads((ci / "ics/halo.json").read_text())
     assert 1 / 3 < halo["m200_msun"] / cfg["target_m200_msun"] < 3
+    # the chosen is the first candidate that qualifies, and every earlier one is recorded
+    tried = halo["tried"]
+    assert tried[-1]["qualifies"] and not any(t["qualifies"] for t in tried[:-1])
+    assert halo["candidate"] == len(tried) - 1
+    assert abs(halo["zoom_m200_msun"] / cfg["target_m200_msun"] - 1) <= cfg["m200_tolerance"]
+    assert tried[-1]["n_low_res"] == 0
     n_gas = {}
     for res in ("standard", "high"):
         with h5py.File(ci / f"ics/{res}/particles.h5") as f:
             n_gas[res] = f["Header"].attrs["NumPart_Total"][0]
             assert f["Header"].attrs["Redshift"] == cfg["z_start"]
             assert np.all(f["PartType0/MagneticField"][:, 0] > 0)
-        for level in range(1 + len(cfg["factors"][res])):
+        for level in range(1 + int(np.log2(cfg["factors"][res][-1]))):
             hdr, fields = grafic.read_level(ci / f"ics/{res}/grafic/level_{level:03d}")
             assert hdr["n1"] == hdr["n2"] == hdr["n3"] and np.isfinite(fields["ic_velcx"]).all()
     # the same Lagrangian cells refined by (4/2)^3 more at `high`
@@ -175,6 +182,8 @@ def test_zoom_chain(ci):
     assert n_gas["high"] == ratio * n_gas["standard"] > 0
     cont = pd.read_csv(ci / "ics/standard/contamination.csv")
     assert cont["low_res_mass_fraction"].between(0, 1).all() and (cont["m200_msun"] > 0).all()
+    inside = cont[cont["radius_r200"] <= cfg["clean_r200"]]
+    assert (inside["n_low_res"] == 0).all()
 
 
 def test_cluster_tables(ci):

@@ -47,6 +47,7 @@ ZOOM_KEYS = {
     "candidates": "how many halos nearest the target to try, each by its DM-only zoom",
     "m200_tolerance": "a zoom's z = 0 M200 must lie within this fraction of the target",
     "clean_r200": "no low-resolution particle may lie within this many r200 of the zoom's halo",
+    "mask_dilation": "parent cells by which the Lagrangian masks are dilated (the margin)",
 }
 LINKING_LENGTH = 0.2  # friends-of-friends, in mean interparticle spacings (Davis et al. 1985)
 MIN_MEMBERS = 20
@@ -88,6 +89,9 @@ def check(cfg, cosmo=None):
     for key, lo, hi in (("m200_tolerance", 0, 1), ("clean_r200", 0, 20)):
         if not lo < cfg[key] <= hi:
             raise ValueError(f"zoom key '{key}' = {cfg[key]} is not allowed: in ({lo}, {hi}]")
+    if not (isinstance(cfg["mask_dilation"], int) and cfg["mask_dilation"] >= 0):
+        raise ValueError(f"zoom key 'mask_dilation' = {cfg['mask_dilation']} is not allowed: an "
+                         f"integer >= 0")
     if not (isinstance(cfg["candidates"], int) and cfg["candidates"] >= 1):
         raise ValueError(f"zoom key 'candidates' = {cfg['candidates']} is not allowed: an "
                          f"integer >= 1")
@@ -146,7 +150,7 @@ def candidates(final_path, cfg, cosmo):
     """The ``candidates`` halos of the evolved selection run nearest the target M200 (in log):
     per candidate a dict (redshift, centre_kpc, r200_kpc, m200_msun, n200: particles within
     r200, mask_cells) and its level-0 masks of the parent cells of the particles within each
-    ``refine_r200`` radius (dilated by a cell, holes filled)."""
+    ``refine_r200`` radius (dilated by ``mask_dilation`` cells, holes filled)."""
     state, z, _, _ = cluster_analysis.read_run_snapshot(final_path)
     a = 1.0 / (1.0 + z)
     n0 = cfg["n_parent"]
@@ -162,7 +166,7 @@ def candidates(final_path, cfg, cosmo):
     out = []
     for halo in found["ranked"][:cfg["candidates"]]:
         d = np.linalg.norm(state.pos - halo["centre"], axis=1)
-        masks = [zoom.lagrangian_mask(cells[d < k * halo["r200"]], n0)
+        masks = [zoom.lagrangian_mask(cells[d < k * halo["r200"]], n0, cfg["mask_dilation"])
                  for k in cfg["refine_r200"]]
         info = {"redshift": z, "centre_kpc": [float(c) for c in halo["centre"]],
                 "r200_kpc": float(halo["r200"]), "m200_msun": float(halo["m200"]) * 1e10,

@@ -20,7 +20,7 @@ properties:
         additionalProperties: false
         required: [box_mpc_h, n_parent, seed, z_start, target_m200_msun, refine_r200, factors,
                    search_radius, softening_fraction, B_comoving_gauss, select_factors,
-                   select_radii, candidates, m200_tolerance, clean_r200]
+                   select_radii, candidates, m200_tolerance, clean_r200, mask_dilation]
         properties:
           box_mpc_h: {type: number, exclusiveMinimum: 0}
           n_parent: {type: integer, minimum: 8}
@@ -46,6 +46,7 @@ properties:
           candidates: {type: integer, minimum: 1}
           m200_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
           clean_r200: {type: number, exclusiveMinimum: 0}
+          mask_dilation: {type: integer, minimum: 0}
       job:
         type: object
         required: [threads, resources]
