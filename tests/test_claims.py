@@ -16,7 +16,7 @@ def paper_like():
         m[f"{test}.standard.divb_logmean"] = -1.0
         m[f"{test}.standard.divb_p90"] = -0.5
         m[f"{test}.standard.divb_linmean"] = 0.2
-        for s in ("pm05_cleaned", "tp13_cleaned"):
+        for s in ("pm05_cleaned", "tp13_cleaned", "pm05_cleaned_signal", "tp13_cleaned_signal"):
             m[f"{test}.{s}.divb_logmean"] = -2.0
             m[f"{test}.{s}.divb_p90"] = -1.5
             m[f"{test}.{s}.divb_linmean"] = 0.02
@@ -71,8 +71,12 @@ def test_the_papers_own_numbers_hold_every_claim():
 # and just outside its tolerance
 EDGES = [
     ("ot.tp13_cleaned.divb_logmean", -1.51, -1.49, "Orszag-Tang, mean log"),
-    ("blast.pm05_cleaned.divb_p90", -1.01, -0.99, "blast, 90th percentile"),
-    ("blast.tp13_cleaned.divb_linmean", 0.2 / 3.17, 0.2 / 3.15, "blast, linear mean"),
+    ("blast.pm05_cleaned.divb_p90", -1.01, -0.99, "blast, 90th percentile of the log over "
+                                                  "|rho/rho0 - 1| > 5%)"),
+    ("blast.tp13_cleaned.divb_linmean", 0.2 / 3.17, 0.2 / 3.15, "blast, linear mean over "
+                                                                "|rho/rho0 - 1| > 5%)"),
+    ("blast.pm05_cleaned_signal.divb_logmean", -1.51, -1.49, "blast, mean log over "
+                                                             "|rho/rho0 - 1| > 5%; cleaning at"),
     ("ot.pm05_cleaned.divb_p90", -1.01, -0.99, "Orszag-Tang; 90th percentile of h_G"),
     ("blast.tp13_cleaned.alpha_B_median", 0.29, 0.31, "alpha_B stays below PM05's away from "
                                                       "shocks (blast"),

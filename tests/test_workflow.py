@@ -268,7 +268,7 @@ def test_scorecard(ci):
     """The DAG scores every claim at the ci scale: each row has a verdict of the three, a reason
     where it does not hold, and the summary names the file."""
     card = pd.read_csv(ci / "claims.csv", keep_default_na=False)
-    assert len(card) >= 25
+    assert len(card) >= 28
     assert set(card["verdict"]) <= {"holds", "does not hold", "not comparable at this scale"}
     assert ((card["reason"] == "") == (card["verdict"] == "holds")).all()
     # the ci cluster (2e13 Msun) is not the paper's: its absolute amplitudes do not compare

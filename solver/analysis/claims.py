@@ -25,7 +25,8 @@ The divergence error of the idealised tests is measured where the field is distu
 blast over the particles with |rho/rho0 - 1| > 5% (a mean over all is dominated by the
 untouched uniform field), in the Orszag-Tang vortex over all particles. Three measures are
 reported, since the paper does not say which it meant: the mean of the log, the 90th
-percentile of the log and the linear mean.
+percentile of the log and the linear mean; in the blast also with the cleaned runs at GCD+'s
+cleaning speed (``cleaning_speed: signal``, solver/mhd.py), the paper's code's choice.
 """
 import h5py
 import numpy as np
@@ -48,6 +49,7 @@ BLAST_RHO0 = 1.0  # solver/setups/blast.py
 CENTRAL = 0.1  # r200: the "central" field is the mean over the profile bins inside it
 PAPER_GAS_MASS = 1.6e7 * 8  # Msun: the paper's standard resolution (sec. 4.2: high 1.6e7, 8x)
 IDEALISED = ("standard", "pm05_cleaned", "tp13_cleaned")
+CLEANED = ("pm05_cleaned", "tp13_cleaned")
 CLUSTER = ("standard", "control", "constant", "cleaned", "pm05_cleaned", "tp13_cleaned")
 NAN = float("nan")
 
@@ -84,13 +86,14 @@ def _within_r200(profiles, key):
 
 def measure(files):
     """The numbers the scorecard needs, from the DAG's files. ``files`` maps names to paths
-    (any missing name gives NaN): ot_{scheme}, blast_{scheme} (final.h5), st1b_{scheme}
+    (any missing name gives NaN): ot_{scheme}, blast_{scheme} (final.h5; blast_{scheme}_signal
+    with cleaning_speed signal for the cleaned schemes), st1b_{scheme}
     (shocktube_1b_profile.csv), history_{scheme}, profiles_{scheme} (standard cluster runs),
     high_slices_{scheme}, high_profiles_{scheme} (high runs), emission_maps, emission_fits
     (the high Cleaned run) and gas_mass_from (a standard cluster snapshot)."""
     m = {}
     for test, disturbed in (("ot", False), ("blast", True)):
-        for s in IDEALISED:
+        for s in [*IDEALISED, *(f"{c}_signal" for c in CLEANED)]:
             if f"{test}_{s}" in files:
                 for k, v in divergence_measures(files[f"{test}_{s}"], disturbed).items():
                     m[f"{test}.{s}.{k}"] = v
@@ -184,19 +187,22 @@ class _Card:
 def _idealised(card, m):
     for test, section, name in (("ot", "3.1", "Orszag-Tang"), ("blast", "3.2", "blast")):
         where = "all particles" if test == "ot" else f"|rho/rho0 - 1| > {DISTURBED:.0%}"
-        for k, label, linear in (("divb_logmean", "mean log", False),
-                                 ("divb_p90", "90th percentile of the log", False),
-                                 ("divb_linmean", "linear mean", True)):
-            std = _get(m, f"{test}.standard.{k}")
-            cut = [(_dex(std, _get(m, f"{test}.{s}.{k}")) if linear else
-                    std - _get(m, f"{test}.{s}.{k}")) for s in ("pm05_cleaned", "tp13_cleaned")]
-            card.add(section, f"Cleaning lowers the divergence error by an order of magnitude "
-                              f"({name}, {label} over {where})",
-                     "1 dex lower", f"PM05 cleaned {_fmt(cut[0], 2)} dex, TP13 cleaned "
-                                    f"{_fmt(cut[1], 2)} dex lower",
-                     min(cut) >= 1.0 - ORDER_DEX,
-                     f"the reduction is {_fmt(min(cut), 2)} dex, not within "
-                     f"{ORDER_DEX} of 1", values=cut)
+        speeds = [("", "")] + ([("_signal", "; cleaning at GCD+'s speed, max v_sig")]
+                               if test == "blast" else [])
+        for suffix, how in speeds:
+            for k, label, linear in (("divb_logmean", "mean log", False),
+                                     ("divb_p90", "90th percentile of the log", False),
+                                     ("divb_linmean", "linear mean", True)):
+                std = _get(m, f"{test}.standard.{k}")
+                cut = [(_dex(std, _get(m, f"{test}.{s}{suffix}.{k}")) if linear else
+                        std - _get(m, f"{test}.{s}{suffix}.{k}")) for s in CLEANED]
+                card.add(section, f"Cleaning lowers the divergence error by an order of "
+                                  f"magnitude ({name}, {label} over {where}{how})",
+                         "1 dex lower", f"PM05 cleaned {_fmt(cut[0], 2)} dex, TP13 cleaned "
+                                        f"{_fmt(cut[1], 2)} dex lower",
+                         min(cut) >= 1.0 - ORDER_DEX,
+                         f"the reduction is {_fmt(min(cut), 2)} dex, not within "
+                         f"{ORDER_DEX} of 1", values=cut)
         p90 = [_get(m, f"{test}.{s}.divb_p90") for s in ("pm05_cleaned", "tp13_cleaned")]
         card.add(section, f"With cleaning, div B stays within a few per cent of |B| ({name}; "
                           f"90th percentile of h_G|div B|/|B| over {where})",

@@ -287,6 +287,9 @@ def claims_inputs(wc):
         files[f"ot_{s}"] = f"{run_dir(wc.scale, 'orszag_tang', s)}/final.h5"
         files[f"blast_{s}"] = f"{run_dir(wc.scale, 'blast', s)}/final.h5"
         files[f"st1b_{s}"] = f"{run_dir(wc.scale, 'shocktube_1b', s)}/shocktube_1b_profile.csv"
+        if s != "standard":  # the cleaning-speed test: GCD+'s speed (claims.py)
+            signal = run_dir(wc.scale, "blast", s, ["cleaning_speed~signal"])
+            files[f"blast_{s}_signal"] = f"{signal}/final.h5"
     cluster = lambda res, s, name: (  # noqa: E731
         f"{COSMO_RUN.format(scale=wc.scale, resolution=res, scheme=s, variant='')}/{name}")
     for s in configured(COSMO_SCHEMES_ALL):
