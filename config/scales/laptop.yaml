@@ -52,10 +52,12 @@ idealized:
 # masses; `high` 512x) on a 32^3 parent in a 100 Mpc/h sphere: parent particles of 3.1e12 Msun,
 # the finest 4.0e10 (DM) + 8.1e9 (gas) at `standard` (effective 128^3), 5.0e9 + 1.0e9 at `high`
 # (effective 256^3). Gravity: the cosmological defaults (TreePM, 64^3 mesh, relative criterion).
-# With seed 1 the parent's halo nearest the target is M200 = 1.62e14 Msun (52 particles in r200);
-# the standard zoom has 26,240 gas particles (70,012 in all), and its DM-only check run ends at
-# M200 = 1.64e14 with no low-resolution particle within 5 r200 (measured: parent 96 s, check
-# 699 s on a loaded machine; benchmarks/GRAVITY.md has the quiet figures)
+# The selection run refines the parent 2x within 0.6 and 4x within 0.5 of its radius (164,648
+# particles, the finest 4.8e10 Msun). Measured with seed 1 (2026-12-18, quiet machine, 2 threads):
+# selection run 36.5 min wall; its halo nearest the target has M200 = 1.55e14 Msun (1006
+# particles within r200); candidate 0's DM-only zoom (48,371 particles, 9.5 min) ends at
+# M200 = 1.64e14, r200 = 1108 kpc, no low-resolution particle within 5 r200, so it is chosen;
+# the standard zoom has 30,720 gas particles (78,091 in all), the high one 245,760 (509,171)
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 1, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,

@@ -122,7 +122,7 @@ def check(cfg, cosmo=None):
 def selection_levels(cfg):
     """The selection run's (masks, factors): concentric spheres, dyadic (zoom.dyadic)."""
     n0 = cfg["n_parent"]
-    spheres = [zoom.sphere_within(n0, r) & zoom.sphere_mask(n0) for r in cfg["select_radii"]]
+    spheres = [zoom.sphere_mask(n0, r) for r in cfg["select_radii"]]
     return zoom.dyadic(spheres, cfg["select_factors"])
 
 

@@ -37,14 +37,11 @@ def _level_particles(real, level, cells):
 def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_fraction=0.025,
                hfact=1.2, gamma=5.0 / 3.0, ids=None):
     """The particle state at redshift z: one particle a cell of ``cells`` (per level, a boolean
-    array on its region), gas split off the finest level when ``gas``. IDs are 1 + the cell's
-    flat level-0 index when ``ids == 'parent'`` (single-level parent), else a running number
-    (gas first).
-
-    ``ids == 'lattice'`` (dark matter only) numbers each cell by its lowest-corner descendant on
-    the finest level's global grid: 1 + (i n + j) n + k, n = n0 F_finest. So the IDs of a
-    multi-level selection run trace back to their level-0 cells (``parent_cells``), and a
-    single-level parent's are 1 + the cell's flat index."""
+    array on its region), gas split off the finest level when ``gas``. IDs are a running
+    number (gas first), or with ``ids == 'lattice'`` (dark matter only) each cell's
+    lowest-corner descendant on the finest level's global grid, 1 + (i n + j) n + k with
+    n = n0 F_finest: so the particles of a multi-level selection run trace back to their level-0
+    cells (``parent_cells``), and a single-level parent's IDs are 1 + the cell's flat index."""
     a = 1.0 / (1.0 + z)
     H, f = cosmo.hubble(z), cosmo.growth_rate(z)
     rho_m = cosmo.omega_m * cosmo.rho_crit(0.0)  # comoving mean matter density

@@ -36,11 +36,12 @@ def cell_centres(grid, box, n0):
     return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
 
 
-def sphere_mask(n0):
-    """Level-0 cells whose centres lie inside the inscribed sphere (radius n0/2 cells)."""
+def sphere_mask(n0, fraction=1.0):
+    """Level-0 cells whose centres lie inside the inscribed sphere (radius n0/2 cells), or
+    within ``fraction`` of its radius."""
     c = (np.arange(n0) + 0.5) - 0.5 * n0
     x, y, z = np.meshgrid(c, c, c, indexing="ij", sparse=True)
-    return x ** 2 + y ** 2 + z ** 2 < (0.5 * n0) ** 2
+    return x ** 2 + y ** 2 + z ** 2 < (fraction * 0.5 * n0) ** 2
 
 
 def lagrangian_mask(ids, n0, dilate=1):
@@ -69,13 +70,6 @@ def dyadic(masks, factors):
             out_masks.append(mask)
             out_factors.append(prev)
     return out_masks, out_factors
-
-
-def sphere_within(n0, fraction):
-    """Level-0 cells whose centres lie within ``fraction`` of the parent sphere's radius."""
-    c = (np.arange(n0) + 0.5) - 0.5 * n0
-    x, y, z = np.meshgrid(c, c, c, indexing="ij", sparse=True)
-    return x ** 2 + y ** 2 + z ** 2 < (fraction * 0.5 * n0) ** 2
 
 
 def zoom_grids(masks, factors, n0):
