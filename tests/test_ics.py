@@ -197,6 +197,7 @@ def test_levels_are_dyadic():
     assert factors == [2, 4, 8] and masks[0] is m1 and masks[1] is m2 and masks[2] is m2
     with pytest.raises(zoom.ZoomError, match="power of 2"):
         zoom.dyadic([m1], [3])
+    assert zoom.dyadic([m1, m2], [2, 2]) == ([m1], [2])  # no further refinement inside
 
 
 def test_high_zoom_keeps_the_standard_zooms_modes(small_zoom):

@@ -177,9 +177,13 @@ def test_zoom_chain(ci):
         for level in range(1 + int(np.log2(cfg["factors"][res][-1]))):
             hdr, fields = grafic.read_level(ci / f"ics/{res}/grafic/level_{level:03d}")
             assert hdr["n1"] == hdr["n2"] == hdr["n3"] and np.isfinite(fields["ic_velcx"]).all()
-    # the same Lagrangian cells refined by (4/2)^3 more at `high`
-    ratio = (cfg["factors"]["high"][-1] / cfg["factors"]["standard"][-1]) ** 3
-    assert n_gas["high"] == ratio * n_gas["standard"] > 0
+    # the gas: one particle a cell of the finest level, on the innermost mask refined there
+    with np.load(ci / "ics/masks.npz") as f:
+        cells = [f[f"arr_{i}"].sum() for i in range(len(f.files))]
+    for res in ("standard", "high"):
+        factors = cfg["factors"][res]
+        inner = factors.index(factors[-1])  # the first radius refined to the finest factor
+        assert n_gas[res] == cells[inner] * factors[-1] ** 3 > 0
     cont = pd.read_csv(ci / "ics/standard/contamination.csv")
     assert cont["low_res_mass_fraction"].between(0, 1).all() and (cont["m200_msun"] > 0).all()
     inside = cont[cont["radius_r200"] <= cfg["clean_r200"]]
@@ -283,7 +287,8 @@ def test_docs_from_a_finished_dag(ci, tmp_path):
     between the README's markers, keeping the rest of the README."""
     from solver.figures import docs
     readme = tmp_path / "README.md"
-    readme.write_text(f"intro\n{docs.SCORECARD_BEGIN}\nold\n{docs.SCORECARD_END}\nrest\n")
+    readme.write_text(f"intro\n{docs.SCORECARD_BEGIN}\nto be replaced\n{docs.SCORECARD_END}\n"
+                      "rest\n")
     docs.write(ci, tmp_path / "figures", readme)
     assert sorted(p.stem for p in (tmp_path / "figures").glob("*.png")) == \
         sorted(docs.PAPER_FIGURES)
@@ -291,7 +296,8 @@ def test_docs_from_a_finished_dag(ci, tmp_path):
     table = (tmp_path / "figures" / "claims.md").read_text()
     assert table.count("\n| ") == len(card) + 1  # the header and a row per claim
     text = readme.read_text()
-    assert text.startswith("intro\n") and text.endswith("rest\n") and "old" not in text
+    assert text.startswith("intro\n") and text.endswith("rest\n")
+    assert "to be replaced" not in text
     assert table in text
 
 

@@ -54,10 +54,11 @@ idealized:
 # paper's outer radius), undilated: ci's parent cells are 2.9 Mpc, and a cell's dilation of the
 # 3 r200 region made 257 cells (114 here), so the high runs took 8.5 min instead of about 4.
 # Measured: the zoom's DM-only M200 = 2.15e13 (+8%; 5 r200 undilated gave -22%, which the
-# candidate check refused)
+# candidate check refused). As in the paper, `high` refines further only an inner region (3 r200
+# here; standard's [2, 2] adds no level there): its runs took 263 s each with 4x in all 8 r200
 zoom:
   ics: {box_mpc_h: 48.0, n_parent: 24, seed: 1, z_start: 60.0, target_m200_msun: 2.0e+13,
-        refine_r200: [8], factors: {standard: [2], high: [4]}, search_radius: 0.5,
+        refine_r200: [8, 3], factors: {standard: [2, 2], high: [2, 4]}, search_radius: 0.5,
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11,
         select_factors: [2], select_radii: [0.6], candidates: 3,
         m200_tolerance: 0.1, clean_r200: 3.0,

@@ -99,11 +99,12 @@ def check(cfg, cosmo=None):
     if sorted(radii, reverse=True) != list(radii) or min(radii) <= 0:
         raise ValueError(f"zoom key 'refine_r200' = {radii} is not allowed: positive, decreasing")
     for res, factors in cfg["factors"].items():
-        if len(factors) != len(radii) or any(b & (b - 1) or b <= a for a, b in
+        if len(factors) != len(radii) or any(b & (b - 1) or b < max(a, 2) for a, b in
                                              zip([1, *factors], factors)):
-            raise ValueError(f"zoom key 'factors.{res}' = {factors} is not allowed: one "
-                             f"increasing power of 2 per refine_r200 radius (one dyadic noise "
-                             f"hierarchy, so that every resolution zooms the same halo)")
+            raise ValueError(f"zoom key 'factors.{res}' = {factors} is not allowed: one power "
+                             f"of 2 per refine_r200 radius, none below the one before (one "
+                             f"dyadic noise hierarchy, so that every resolution zooms the same "
+                             f"halo)")
     r200 = (3 * target / 1e10 / (4 * np.pi * 200 * cosmo.rho_crit(0.0))) ** (1 / 3)  # kpc
     # the outermost region's mass: M200 plus the mean matter inside radii[0] r200 (a lower bound)
     m_l = target / 1e10 + rho_m * 4 / 3 * np.pi * (radii[0] * r200) ** 3

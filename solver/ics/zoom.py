@@ -57,14 +57,15 @@ def lagrangian_mask(ids, n0, dilate=1):
 
 
 def dyadic(masks, factors):
-    """The levels (masks, cumulative factors) of refinements by ``factors``, each a power of 2,
-    with a level for every power of 2 in between on the mask of the next refinement: [2, 8]
-    becomes [2, 4, 8], levels 4 and 8 on the same mask (4 is then noise only)."""
+    """The levels (masks, cumulative factors) of refinements by ``factors``, each a power of 2
+    and none below the one before, with a level for every power of 2 in between on the mask of
+    the next refinement: [2, 8] becomes [2, 4, 8], levels 4 and 8 on the same mask (4 is then
+    noise only); a factor equal to the one before adds no level ([2, 2] is [2])."""
     out_masks, out_factors, prev = [], [], 1
     for mask, factor in zip(masks, factors):
-        if factor & (factor - 1) or factor <= prev:
-            raise ZoomError(f"refinement factor {factor} is not a power of 2 above {prev}: the "
-                            f"levels share one dyadic noise hierarchy")
+        if factor & (factor - 1) or factor < max(prev, 2):
+            raise ZoomError(f"refinement factor {factor} is not a power of 2 of at least "
+                            f"{max(prev, 2)}: the levels share one dyadic noise hierarchy")
         while prev < factor:
             prev *= 2
             out_masks.append(mask)
