@@ -4,27 +4,47 @@ import h5py
 import numpy as np
 import pytest
 
+from solver.integrate import run
 from solver.io import read_snapshot
+from solver.setups import resolve
 from solver.units import COSMO
+from tests.scales import distinct
 
 REDSHIFTS = [60.0, 10.0, 3.0, 1.0, 0.0]
+SPHERE = {"setup": "zeldovich", "resolution": 16, "scheme": "control", "B_comoving_gauss": 1e-11,
+          "softening_fraction": 0.6}
+
+
+def run_sphere(out, redshifts=REDSHIFTS, **params):
+    """The snapshots of the uniform sphere run to redshifts[-1] (SPHERE, with params)."""
+    p, setup = resolve({**SPHERE, "output_redshifts": redshifts, "z_end": redshifts[-1],
+                        **params})
+    run(p, out, setup.make_state, log=lambda *_: None)
+    return sorted((out / "snapshots").glob("snap_*.h5"))
 
 
 @pytest.fixture(scope="module")
 def sphere(tmp_path_factory):
-    from solver.integrate import run
-    from solver.setups import resolve
-    p, setup = resolve({"setup": "zeldovich", "resolution": 16, "scheme": "control",
-                        "B_comoving_gauss": 1e-11, "softening_fraction": 0.6,
-                        "output_redshifts": REDSHIFTS})
-    out = tmp_path_factory.mktemp("sphere")
-    run(p, out, setup.make_state, log=lambda *_: None)
-    return sorted((out / "snapshots").glob("snap_*.h5"))
+    return run_sphere(tmp_path_factory.mktemp("sphere"))
 
 
 def _by_id(st):
     order = np.argsort(st.ids)
     return st.pos[order], st.B[order], order < st.n_gas
+
+
+def inner_expansion_error(snapshots, redshifts):
+    """Per later snapshot, the mean radial growth of the sphere's inner half (by initial radius)
+    against (1 + z_0) / (1 + z), minus 1."""
+    first, _ = read_snapshot(snapshots[0])
+    r0 = np.linalg.norm(_by_id(first)[0], axis=1)
+    inner = r0 < 0.5 * r0.max()
+    errors = []
+    for path, z in zip(snapshots[1:], redshifts[1:]):
+        st, _ = read_snapshot(path)
+        growth = np.linalg.norm(_by_id(st)[0], axis=1) / r0
+        errors.append(np.mean(growth[inner]) / ((1 + redshifts[0]) / (1 + z)) - 1)
+    return np.array(errors)
 
 
 def test_uniform_sphere_expands_with_a(sphere):
@@ -33,16 +53,33 @@ def test_uniform_sphere_expands_with_a(sphere):
     opening criterion (bias 7e-5) and steps of at most 0.01 in ln a (leapfrog error 1.2% at
     0.04, scaling as the square) make this possible; the outer shells of the lattice sphere see
     less than the mean enclosed mass (their own shell counts half) and run ahead, as they must."""
-    first, _ = read_snapshot(sphere[0])
-    r0 = np.linalg.norm(_by_id(first)[0], axis=1)
-    inner = r0 < 0.5 * r0.max()
-    for path, z in zip(sphere[1:], REDSHIFTS[1:]):
-        st, _ = read_snapshot(path)
+    for path, z in zip(sphere, REDSHIFTS):
         with h5py.File(path) as f:
             assert f["Header"].attrs["Redshift"] == pytest.approx(z, abs=1e-9)
-        growth = np.linalg.norm(_by_id(st)[0], axis=1) / r0
-        expected = (1 + REDSHIFTS[0]) / (1 + z)
-        assert abs(np.mean(growth[inner]) / expected - 1) < 1e-3
+    assert np.all(np.abs(inner_expansion_error(sphere, REDSHIFTS)) < 1e-3)
+
+
+def test_longer_steps_fail_the_expansion_test(tmp_path):
+    """The expansion error is the leapfrog's in the Hubble flow (physical coordinates), so it
+    grows as max_dlna^2: at z = 0 measured -6.6e-4 / -2.6e-3 / -1.6e-2 for 0.01 / 0.02 / 0.05
+    (the ci scale's setting until 2026-12-18), and at z = 3 -2.0e-4 / -8.1e-4 / -4.9e-3. So the
+    test above fails for any step much longer than the default: 0.05 misses its bound by z = 3."""
+    errors = inner_expansion_error(run_sphere(tmp_path, [60.0, 3.0], max_dlna=0.05), [60.0, 3.0])
+    assert errors[-1] < -2e-3
+
+
+@pytest.mark.parametrize("run_names, steps", distinct(("max_dlna", "eta_grav")),
+                         ids=[names for names, _ in distinct(("max_dlna", "eta_grav"))])
+def test_every_cosmological_run_steps_as_the_accuracy_tests(run_names, steps):
+    """No scale may run a cosmological simulation with longer steps than the accuracy tests pass
+    with (a scale lowers the resolution, never the accuracy): max_dlna at most the expansion
+    test's (its error grows as max_dlna^2, test above), eta_grav at most the Plummer
+    equilibrium test's (tests/test_selfgravity.py: energy to 0.5%; leapfrog's error grows as
+    dt^2, dt ~ sqrt(eta))."""
+    expansion, _ = resolve({**SPHERE, "output_redshifts": REDSHIFTS})
+    plummer, _ = resolve({"setup": "plummer", "n_particles": 8192, "softening": 0.02})
+    assert steps["max_dlna"] <= expansion["max_dlna"], run_names
+    assert steps["eta_grav"] <= plummer["eta_grav"], run_names
 
 
 def test_frozen_in_field_scales_as_a_minus_2(sphere):
@@ -85,8 +122,7 @@ def test_zeldovich_pancake_follows_linear_growth(tmp_path):
     from astropy import units as u
 
     from solver.cosmology import Cosmology
-    from solver.integrate import run
-    from solver.setups import resolve, zeldovich
+    from solver.setups import zeldovich
     redshifts = [60.0, 20.0, 5.0, 2.0, 1.5]
     p, setup = resolve({"setup": "zeldovich", "resolution": 24, "gas": False, "z_caustic": 1.0,
                         "wavelength_mpc_h": 10.0, "z_end": 1.5, "output_redshifts": redshifts,

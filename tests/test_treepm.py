@@ -4,11 +4,9 @@ summation of the long-range kernel, the combined force on clustered matter and i
 on the homogeneous sphere of cosmological initial conditions, and the same bias test applied to
 every cosmological run the scale files configure."""
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from scipy.special import erf, erfc
 
 from solver.gravity import (GravityTree, _short_pair, direct_summation, long_range_pair,
@@ -16,9 +14,8 @@ from solver.gravity import (GravityTree, _short_pair, direct_summation, long_ran
 from solver.pm import MeshGravity
 from solver.setups import resolve
 from solver.units import COSMO
+from tests.scales import distinct
 from tests.test_gravity import plummer, rel_err, two_species_plummer
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_split_factors_against_scipy():
@@ -159,25 +156,6 @@ def test_treepm_removes_the_homogeneous_bias(homogeneous):
     assert abs(radial_bias(pos, treepm_field(pos, mass, eps, COSMO.G), ref)) < 1e-4
 
 
-def cosmological_run_gravity():
-    """The gravity parameters of every cosmological run the scale files configure (the parent
-    run, the DM-only check and the cluster runs of each resolution, resolved over the
-    cosmological_ics setup's defaults: what the runs will use), once per distinct setting, with
-    the names of the runs that use it."""
-    runs = {}
-    for scale in sorted((ROOT / "config" / "scales").glob("*.yaml")):
-        cfg = yaml.safe_load(scale.read_text())
-        entries = {"zoom parent": cfg["zoom"]["parent"]["params"],
-                   "zoom check": cfg["zoom"]["check"]["params"]}
-        for res, spec in cfg["cosmo"]["resolutions"].items():
-            entries[f"cosmo {res}"] = {**cfg["cosmo"]["params"], **spec.get("params", {})}
-        for name, params in entries.items():
-            p, _ = resolve({"setup": "cosmological_ics", "ics_file": "unused.h5", **params})
-            gravity = tuple((k, p[k]) for k in GRAVITY_KEYS)
-            runs.setdefault(gravity, []).append(f"{scale.stem} {name}")
-    return [(", ".join(names), dict(gravity)) for gravity, names in runs.items()]
-
-
 GRAVITY_KEYS = ("pm_mesh", "opening_criterion", "opening_angle", "opening_alpha", "quadrupole")
 
 
@@ -198,8 +176,8 @@ def sphere_bias(pos, mass, eps, ref, g):
     return radial_bias(pos, acc, ref)
 
 
-@pytest.mark.parametrize("run, gravity", cosmological_run_gravity(),
-                         ids=[names for names, _ in cosmological_run_gravity()])
+@pytest.mark.parametrize("run, gravity", distinct(GRAVITY_KEYS),
+                         ids=[names for names, _ in distinct(GRAVITY_KEYS)])
 def test_every_cosmological_run_is_unbiased(homogeneous, run, gravity):
     """No scale may run a cosmological simulation with gravity settings whose homogeneous-
     sphere bias exceeds 1e-4 (a scale lowers the resolution, never the accuracy)."""

@@ -49,8 +49,8 @@ idealized:
 
 # the zoom ICs (workflow/rules/ics.smk): a small parent, refined 2x within 0.6 of its radius for
 # the selection, and one refinement level, enough to run the chain selection -> run -> candidates
-# -> zoom -> check in a couple of minutes (steps 5x longer in ln a and 2x by the gravity
-# criterion than the defaults). The mask is the parent cells of the particles within 8 r200 (the
+# -> zoom -> check in a few minutes, with the default steps (ci's 5x longer steps in ln a
+# expanded a uniform sphere 1.6% too little by z = 0: tests/test_cosmological.py). The mask is the parent cells of the particles within 8 r200 (the
 # paper's outer radius), undilated: ci's parent cells are 2.9 Mpc, and a cell's dilation of the
 # 3 r200 region made 257 cells (114 here), so the high runs took 8.5 min instead of about 4.
 # Measured: the zoom's DM-only M200 = 2.15e13 (+8%; 5 r200 undilated gave -22%, which the
@@ -65,21 +65,21 @@ zoom:
         mask_dilation: 0}
   job: {threads: 1, resources: {mem_mb: 2000, runtime: 5}}
   parent:
-    params: {max_dlna: 0.05, eta_grav: 0.1}
+    params: {}
     threads: 1
     resources: {mem_mb: 1000, runtime: 10}
   check:
-    params: {max_dlna: 0.05, eta_grav: 0.1}
+    params: {}
     threads: 1
     resources: {mem_mb: 1000, runtime: 10}
 
 # the cluster runs (workflow/rules/cosmo.smk): every scheme of the paper on the ci zoom, with
-# steps 5x (ln a) and 2x (gravity) longer than the defaults: the machinery, not the physics
-# (measured: a standard-resolution run of 9788 particles in 3.4e6 updates, about a minute)
+# the default steps (measured: a standard-resolution run of 8,918 particles, 141 s on one
+# thread of a loaded machine against 85 s with the 5x and 2x longer steps used until 2026-12-18)
 cosmo:
   z_outputs: 3.0
   n_outputs: 8
-  params: {max_dlna: 0.05, eta_grav: 0.1}
+  params: {}
   resolutions:
     standard: {threads: 1, resources: {mem_mb: 1000, runtime: 20}}
     high: {threads: 1, resources: {mem_mb: 1000, runtime: 30}}
