@@ -13,12 +13,15 @@ brackets its mesh time per call. Cases:
                mean (a - a_direct).r / a_direct.r over the inner half (the test's bound: 1e-4)
   plummer N    the two-species Plummer sphere of tests/test_gravity.py (clustered matter)
   zoom z=60/0  --zoom: the laptop DM-only zoom check run's initial conditions and its z = 0
-               snapshot (results/laptop/ics/standard/; make them with snakemake first), errors
-               of its finest particles
-The targets of the 10% and 1% cases are random; their a_old is the first pass's. Tables of
+               snapshot (the chosen candidate's, results/laptop/ics/candidate_k/; make them
+               with snakemake first), errors of its finest particles
+The targets of the 10% and 1% cases are random (of the finest, in the zoom); the zoom also has
+those of the shortest gravitational steps (10%dt, 1%dt: the block-timestep active sets, which
+are clustered); their a_old is the first pass's. Tables of
 measured figures: benchmarks/GRAVITY.md.
 """
 import argparse
+import json
 import time
 from pathlib import Path
 
@@ -26,7 +29,7 @@ import h5py
 import numba
 import numpy as np
 
-from solver.gravity import ALPHA, GravityTree, direct_summation
+from solver.gravity import ALPHA, GravityTree, direct_summation, gravity_timestep
 from solver.pm import MeshGravity
 from solver.setups import resolve
 from solver.units import COSMO
@@ -67,6 +70,7 @@ def evaluate(pos, mass, eps, G, setting):
     a_old = tree.field(G=G, split=split)[0] + acc_long
 
     def field(targets):
+        targets = np.arange(len(pos)) if targets is None else targets
         return tree.field(targets, G=G, a_old=a_old[targets], alpha=value,
                           split=split)[0] + _at(acc_long, targets)
     return field, t_mesh
@@ -76,14 +80,20 @@ def _at(a, targets):
     return a[targets] if isinstance(a, np.ndarray) else a
 
 
-def report(name, pos, mass, eps, G, check, measure=None, bias=False):
-    """One line per setting: the error on the ``check`` targets and the cost."""
+def report(name, pos, mass, eps, G, check, measure=None, bias=False, stepped=False):
+    """One line per setting: the error on the ``check`` targets and the cost; with ``stepped``
+    also of the 10% and 1% of all particles with the shortest gravitational steps (10%dt, 1%dt),
+    the particles that block timesteps make active alone."""
     rng = np.random.default_rng(1)
     measure = np.arange(len(pos)) if measure is None else measure
     ref, _ = direct_summation(pos, mass, eps, check, G=G)
     subsets = {"all": np.arange(len(pos)),
                "10%": np.sort(rng.choice(measure, len(measure) // 10, replace=False)),
                "1%": np.sort(rng.choice(measure, len(measure) // 100, replace=False))}
+    if stepped:
+        dt = gravity_timestep(evaluate(pos, mass, eps, G, SETTINGS["TreePM"])[0](None), eps)
+        for f in (10, 100):
+            subsets[f"{100 // f}%dt"] = np.sort(np.argsort(dt)[:len(pos) // f])
     for label, setting in SETTINGS.items():
         field, t_mesh = evaluate(pos, mass, eps, G, setting)
         acc = field(check)
@@ -147,12 +157,13 @@ def main():
         sample = np.random.default_rng(0).choice(len(pos), N_SAMPLE, replace=False)
         report(f"plummer {len(pos)}", pos, mass, eps, 1.0, sample)
     if a.zoom:
-        ics = Path("results/laptop/ics/standard")
-        for z, path in ((60.0, ics / "particles_dm.h5"), (0.0, ics / "run" / "final.h5")):
+        ics = Path("results/laptop/ics")
+        check = ics / f"candidate_{json.loads((ics / 'halo.json').read_text())['candidate']}"
+        for z, path in ((60.0, check / "particles_dm.h5"), (0.0, check / "run" / "final.h5")):
             pos, mass, eps = zoom_snapshot(path, z)
             fine = np.flatnonzero(mass == mass.min())
             sample = np.random.default_rng(0).choice(fine, N_SAMPLE, replace=False)
-            report(f"zoom z={z:g}", pos, mass, eps, COSMO.G, sample, measure=fine)
+            report(f"zoom z={z:g}", pos, mass, eps, COSMO.G, sample, measure=fine, stepped=True)
 
 
 if __name__ == "__main__":
