@@ -19,6 +19,7 @@ from solver.ics import grafic
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+CI_SWEEP = [0.2, 1.0, 5.0]
 FIGURES = ["validation_sod", "validation_sedov", "validation_gravity", "fig01_orszag_tang",
            "fig02_orszag_tang_divb", "fig03_blast", "fig04_blast_divb", "figA1_shocktube_1b",
            "fig05_cluster_maps", "fig06_cluster_maps_cleaned", "fig07_cluster_profiles",
@@ -52,9 +53,11 @@ def snakemake(workdir, *args):
 
 @pytest.fixture(scope="module")
 def ci(tmp_path_factory):
-    """results/ci of a complete `snakemake --cores 2 --config scale=ci` in a fresh copy."""
+    """results/ci of a complete `snakemake --cores 2 --config scale=ci` in a fresh copy, with the
+    sigma sweep at the ends of the paper's range and the default only (the CI budget: each
+    value is a cluster run, about 2 minutes at ci)."""
     work = workflow_copy(tmp_path_factory.mktemp("ci"))
-    run = snakemake(work, "--cores", "2", "--config", "scale=ci")
+    run = snakemake(work, "--cores", "2", "--config", "scale=ci", f"sweep={{sigma: {CI_SWEEP}}}")
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-5000:]
     (work / "results" / "ci" / "snakemake.out").write_text(run.stdout + run.stderr)
     return work / "results" / "ci"
@@ -304,7 +307,8 @@ def test_docs_from_a_finished_dag(ci, tmp_path):
 def test_report(ci):
     """`snakemake --report` bundles every figure with its caption into one HTML file."""
     work = ci.parents[1]
-    run = snakemake(work, "--report", "report.html", "--config", "scale=ci")
+    run = snakemake(work, "--report", "report.html", "--config", "scale=ci",
+                    f"sweep={{sigma: {CI_SWEEP}}}")
     assert run.returncode == 0, run.stderr[-3000:]
     assert (work / "report.html").stat().st_size > 100_000
 
