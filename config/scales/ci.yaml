@@ -53,9 +53,11 @@ idealized:
 # expanded a uniform sphere 1.6% too little by z = 0: tests/test_cosmological.py). The mask is the parent cells of the particles within 8 r200 (the
 # paper's outer radius), undilated: ci's parent cells are 2.9 Mpc, and a cell's dilation of the
 # 3 r200 region made 257 cells (114 here), so the high runs took 8.5 min instead of about 4.
-# Measured: the zoom's DM-only M200 = 2.15e13 (+8%; 5 r200 undilated gave -22%, which the
-# candidate check refused). As in the paper, `high` refines further only an inner region (3 r200
-# here; standard's [2, 2] adds no level there): its runs took 263 s each with 4x in all 8 r200
+# Measured with the default steps (2026-12-18): candidate 0's DM-only zoom M200 = 1.91e13 (-4%;
+# 2.15e13 with the longer steps; 5 r200 undilated gave -22%, which the candidate check refused);
+# the six runs 1.97e13-1.98e13, the two high ones 18% lighter (not yet the same cluster). As in
+# the paper, `high` refines further only an inner region (3 r200 here; standard's [2, 2] adds no
+# level there)
 zoom:
   ics: {box_mpc_h: 48.0, n_parent: 24, seed: 1, z_start: 60.0, target_m200_msun: 2.0e+13,
         refine_r200: [8, 3], factors: {standard: [2, 2], high: [2, 4]}, search_radius: 0.5,

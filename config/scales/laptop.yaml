@@ -76,10 +76,10 @@ zoom:
     resources: {mem_mb: 4000, runtime: 240}
 
 # the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z).
-# Measured before TreePM (geometric criterion, 15,808-gas zoom): standard (48,954 particles)
-# 4.6e7 updates, 4.5-20 min on 2 threads, 370 MB; high (270,266) 2.9e8 updates, 77-79 min on
-# 1 thread each, 750 MB. The accurate gravity and the larger zoom of the TreePM-selected halo
-# cost more: see the session note of 2026-12-15 for the runs made since
+# Measured (2026-12-18, the zoom of the selection above): standard (78,091 particles) 7.1e7
+# updates in 3,300 steps, 2,376 s of CPU, 710 MB (Standard, PM05 cleaned: 76 min wall each on 1
+# thread, side by side on a loaded machine); M200 at z = 0: 1.68e14 Msun (+12% of the target;
+# the DM-only check's 1.64e14 is 2.7% lighter). high (509,171) not yet run: several hours
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
