@@ -49,10 +49,11 @@ def inner_expansion_error(snapshots, redshifts):
 
 def test_uniform_sphere_expands_with_a(sphere):
     """The inner half of the sphere (by initial radius) follows a(t) of astropy's cosmology to
-    0.1% (the issue's figure) from z = 60 to 0: measured 1.3e-4 at z = 0. The tree's relative
-    opening criterion (bias 7e-5) and steps of at most 0.01 in ln a (leapfrog error 1.2% at
-    0.04, scaling as the square) make this possible; the outer shells of the lattice sphere see
-    less than the mean enclosed mass (their own shell counts half) and run ahead, as they must."""
+    0.1% (the issue's figure) from z = 60 to 0: measured -6.6e-4 at z = 0 (2026-12-18), nearly
+    all of it the leapfrog's error in the Hubble flow at steps of 0.01 in ln a (it scales as
+    the square: test below); the tree's relative opening criterion adds a bias of 7e-5. The
+    outer shells of the lattice sphere see less than the mean enclosed mass (their own shell
+    counts half) and run ahead, as they must."""
     for path, z in zip(sphere, REDSHIFTS):
         with h5py.File(path) as f:
             assert f["Header"].attrs["Redshift"] == pytest.approx(z, abs=1e-9)
