@@ -50,9 +50,10 @@ idealized:
 # the zoom ICs (workflow/rules/ics.smk): a small parent, refined 2x within 0.6 of its radius for
 # the selection, and one refinement level, enough to run the chain selection -> run -> candidates
 # -> zoom -> check in a few minutes, with the default steps (ci's 5x longer steps in ln a
-# expanded a uniform sphere 1.6% too little by z = 0: tests/test_cosmological.py). The mask is the parent cells of the particles within 8 r200 (the
-# paper's outer radius), undilated: ci's parent cells are 2.9 Mpc, and a cell's dilation of the
-# 3 r200 region made 257 cells (114 here), so the high runs took 8.5 min instead of about 4.
+# expanded a uniform sphere 1.6% too little by z = 0: tests/test_cosmological.py). The mask is
+# the parent cells of the particles within 8 r200 (the paper's outer radius), undilated: ci's
+# parent cells are 2.9 Mpc, and a cell's dilation of the 3 r200 region made 257 cells (114
+# here), so the high runs took 8.5 min instead of about 4.
 # Measured with the default steps (2026-12-18): candidate 0's DM-only zoom M200 = 1.91e13 (-4%;
 # 2.15e13 with the longer steps; 5 r200 undilated gave -22%, which the candidate check refused);
 # the six runs 1.97e13-1.98e13, the two high ones 18% lighter (not yet the same cluster). As in
