@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from astropy import units as u
-from astropy.cosmology import FlatLambdaCDM
 
 from .units import COSMO
 
@@ -33,6 +32,9 @@ class Cosmology:
 
     @functools.cached_property
     def astropy(self):
+        """astropy's FlatLambdaCDM of these parameters (imported here: the import takes a
+        second, which every analysis job that needs no ages would pay)."""
+        from astropy.cosmology import FlatLambdaCDM
         return FlatLambdaCDM(H0=100.0 * self.h, Om0=self.omega_m, Ob0=self.omega_b, Tcmb0=0.0)
 
     @property

@@ -30,7 +30,7 @@ def small_zoom():
                refine_r200=[3], factors={"standard": [2]}, search_radius=0.3,
                softening_fraction=0.025, B_comoving_gauss=1e-11, select_factors=[],
                select_radii=[], candidates=2, m200_tolerance=0.1, clean_r200=3.0,
-               mask_dilation=1)
+               mask_dilation=1, merge_radius=1.0)
     c = np.arange(cfg["n_parent"]) + 0.5 - cfg["n_parent"] / 2
     x, y, z = np.meshgrid(c, c, c, indexing="ij")
     r = np.sqrt((x - 1) ** 2 + y ** 2 + z ** 2)

@@ -10,7 +10,7 @@ from scipy.special import gamma as gamma_fn
 from scipy.special import kv
 
 from solver.analysis import emission as E
-from solver.analysis.projection import PHI_TABLE, pixel_centres, project
+from solver.analysis.projection import column_kernel_table, pixel_centres, project
 from solver.setups.lattice import cubic
 from solver.units import COSMO, specific_energy, temperature
 
@@ -29,10 +29,11 @@ def lattice(n, lo, hi, rho0):
 # ------------------------------------------------------------------------------ projection ----
 
 def test_column_kernel_is_normalised():
-    q = np.linspace(0.0, 2.0, len(PHI_TABLE))
-    assert PHI_TABLE[0] == pytest.approx(3.0 / (2.0 * np.pi), rel=1e-10)  # int f dz / pi at R=0
-    assert PHI_TABLE[-1] == 0.0
-    assert 2 * np.pi * np.trapezoid(PHI_TABLE * q, q) == pytest.approx(1.0, abs=2e-6)
+    table = column_kernel_table()
+    q = np.linspace(0.0, 2.0, len(table))
+    assert table[0] == pytest.approx(3.0 / (2.0 * np.pi), rel=1e-10)  # int f dz / pi at R=0
+    assert table[-1] == 0.0
+    assert 2 * np.pi * np.trapezoid(table * q, q) == pytest.approx(1.0, abs=2e-6)
 
 
 def test_projected_density_is_the_column_density():

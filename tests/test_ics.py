@@ -8,6 +8,7 @@ from scipy.spatial import cKDTree
 from solver.cosmology import Cosmology
 from solver.ics import build, cluster, grafic, zoom
 from solver.ics.grf import Grid, level_noise, power_spectrum, realise
+from solver.units import COSMO as UNITS
 
 COSMO = Cosmology()
 Z = 60.0
@@ -136,6 +137,61 @@ def test_refined_ics_conserve_mass_and_split_gas(small_zoom):
     assert np.all(st.u[g] > 0) and np.all(st.ids > 0) and len(np.unique(st.ids)) == st.n
 
 
+def _direct_accel(targets, pos, mass, soft, G):
+    """Plummer-softened direct-sum accelerations at ``targets`` (the sources' softening)."""
+    acc = np.empty_like(targets)
+    for s in range(0, len(targets), 64):
+        d = pos[None] - targets[s:s + 64, None]
+        r2 = (d ** 2).sum(-1) + soft[None] ** 2
+        acc[s:s + 64] = G * (mass[None, :, None] * d / r2[..., None] ** 1.5).sum(1)
+    return acc
+
+
+def test_merged_parent_cells_keep_mass_momentum_and_the_inner_tidal_field(small_zoom):
+    """Beyond merge_radius the parent cells become one particle per 2 x 2 x 2 block (zoom
+    .merged_cells): the same mass, centre of mass and peculiar momentum, the same particles
+    inside, and the same force on the finest particles up to the blocks' higher multipoles
+    (a cube of 8 equal masses has no quadrupole; the Zel'dovich displacements and the partial
+    blocks at the sphere's surface give one). Measured (merge_radius 0.7 of 16 cells, the blobs
+    within 4.2 cells of the centre, z = 60): rms error 1.3e-3 of the peculiar acceleration (the
+    total minus the homogeneous sphere's -4 pi G rho r / 3), radial bias 2.2e-5 of the total.
+    Bounds: 1e-2 (the blocks' relative quadrupole seen from >= 7 cells, (1 / 7)^2 / 2) and the
+    gravity solver's own 1e-4 radial bias (tests/test_treepm.py)."""
+    CFG, masks = small_zoom
+    n0 = CFG["n_parent"]
+    cfg = {**CFG, "merge_radius": 0.7}
+    build.check(cfg, COSMO)
+    _, _, full = build.zoom_ics(CFG, masks, [2, 4], COSMO, gas=False)
+    _, _, st = build.zoom_ics(cfg, masks, [2, 4], COSMO, gas=False)
+    merged = zoom.merged_cells(n0, 0.7)
+    blocks = merged.reshape(n0 // 2, 2, n0 // 2, 2, n0 // 2, 2).any(axis=(1, 3, 5)).sum()
+    assert st.n == full.n - merged.sum() + blocks
+    assert st.mass.sum() == pytest.approx(full.mass.sum(), rel=1e-12)
+    H = COSMO.hubble(Z)
+    com = [(s.mass[:, None] * s.pos).sum(0) for s in (st, full)]
+    mom = [(s.mass[:, None] * (s.vel - H * s.pos)).sum(0) for s in (st, full)]
+    np.testing.assert_allclose(com[0], com[1], rtol=1e-10, atol=1e-10 * np.abs(com[1]).max())
+    np.testing.assert_allclose(mom[0], mom[1], rtol=1e-10, atol=1e-10 * np.abs(mom[1]).max())
+    heavy = np.isclose(st.soft, 2 * full.soft.max(), rtol=1e-12)  # a block's doubled spacing
+    assert heavy.sum() == blocks and st.mass[heavy].max() == pytest.approx(8 * full.mass.max())
+    # the particles left unmerged are the same particles
+    keep = {tuple(p) for p in np.round(full.pos, 6)}
+    assert all(tuple(p) in keep for p in np.round(st.pos[~heavy], 6))
+    # the force on the finest particles
+    fine = full.mass == full.mass.min()
+    targets = full.pos[fine][::4]
+    a = 1 / (1 + Z)
+    acc = [_direct_accel(targets, s.pos, s.mass, a * s.soft, UNITS.G) for s in (full, st)]
+    rho = COSMO.omega_m * COSMO.rho_crit(0.0) / a ** 3
+    peculiar = acc[0] + 4 * np.pi / 3 * UNITS.G * rho * targets
+    err = np.sqrt(((acc[1] - acc[0]) ** 2).sum(1).mean() / (peculiar ** 2).sum(1).mean())
+    rhat = targets / np.linalg.norm(targets, axis=1)[:, None]
+    bias = ((acc[1] - acc[0]) * rhat).sum(1).mean() / np.linalg.norm(acc[0], axis=1).mean()
+    assert err < 1e-2 and abs(bias) < 1e-4, (err, bias)
+    with pytest.raises(ValueError, match="merge_radius"):
+        build.check({**CFG, "merge_radius": 0.2}, COSMO)
+
+
 def test_grafic_files_round_trip_with_the_cosmology(tmp_path, small_zoom):
     CFG, masks = small_zoom
     n0 = CFG["n_parent"]
@@ -234,7 +290,7 @@ def test_selection_run_ids_trace_back_to_the_parent_cells():
                refine_r200=[3], factors={"standard": [2]}, search_radius=0.4,
                softening_fraction=0.025, B_comoving_gauss=1e-11, select_factors=[2, 4],
                select_radii=[0.6, 0.5], candidates=2, m200_tolerance=0.1, clean_r200=3.0,
-               mask_dilation=1)
+               mask_dilation=1, merge_radius=1.0)
     build.check(cfg, COSMO)
     real, masks, st = build.parent(cfg, COSMO)
     assert [g.factor for g in real.grids] == [1, 2, 4]

@@ -64,7 +64,7 @@ zoom:
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11,
         select_factors: [2, 4], select_radii: [0.6, 0.5],
         candidates: 3, m200_tolerance: 0.1, clean_r200: 3.0,
-        mask_dilation: 1}
+        mask_dilation: 1, merge_radius: 1.0}
   job: {threads: 2, resources: {mem_mb: 4000, runtime: 20}}
   parent:
     params: {}

@@ -57,7 +57,7 @@ zoom:
         softening_fraction: 0.0229, B_comoving_gauss: 1.0e-11,
         select_factors: [], select_radii: [], candidates: 3,
         m200_tolerance: 0.1, clean_r200: 3.0,
-        mask_dilation: 1}
+        mask_dilation: 1, merge_radius: 1.0}
   job: {threads: 8, resources: {mem_mb: 64000, runtime: 240}}
   parent:
     params: {pm_mesh: 256}

@@ -73,7 +73,6 @@ import pandas as pd
 from astropy import constants as const
 from astropy import units as u
 from scipy.special import gamma as gamma_fn
-from scipy.stats import linregress
 
 from .. import io
 from ..cosmology import Cosmology
@@ -192,6 +191,7 @@ def fit_power_law(I_X, I_R, ix_max=None):
         nan = float("nan")
         return {"slope": nan, "intercept": nan, "n_pixels": n, "slope_err": nan,
                 "intercept_err": nan, "r": nan}
+    from scipy.stats import linregress  # here: scipy.stats takes 0.7 s to import
     fit = linregress(np.log10(x[ok]), np.log10(y[ok]))
     return {"slope": float(fit.slope), "intercept": float(fit.intercept), "n_pixels": n,
             "slope_err": float(fit.stderr), "intercept_err": float(fit.intercept_stderr),

@@ -13,7 +13,7 @@ normalised so that int F d^2R = 1 (2 pi int_0^2 Phi(q) q dq = 1). I is then the 
 the column integral int A dl: in units of A x length (length the unit of ``pos``). For A = rho
 it is the surface density, whose integral over the map is sum_j m_j when every kernel lies in it.
 
-Phi is tabulated once (``PHI_TABLE``: scipy.integrate.quad on ``N_TABLE`` points of q in
+Phi is tabulated once (``column_kernel_table``: scipy.integrate.quad on ``N_TABLE`` points of q in
 [0, 2], the break at q^2 + t^2 = 1 given to quad) and interpolated linearly inside numba.
 
 * The caller multiplies the weights: ``weight = (m/rho) A`` (volume x A), one (N,) array or an
@@ -31,6 +31,8 @@ Phi is tabulated once (``PHI_TABLE``: scipy.integrate.quad on ``N_TABLE`` points
 The numba kernel loops over pixel rows in parallel: each particle is first listed under every
 pixel row its kernel reaches (CSR lists), so the rows are independent and need no locks.
 """
+import functools
+
 import numpy as np
 from numba import njit, prange
 from scipy.integrate import quad
@@ -52,13 +54,14 @@ def _phi(q):
     return 2.0 * val / np.pi
 
 
+@functools.cache
 def column_kernel_table(n=N_TABLE):
-    """Phi at q = linspace(0, 2, n) (so F(R, h) = Phi(R/h) / h^2)."""
+    """Phi at q = linspace(0, 2, n) (so F(R, h) = Phi(R/h) / h^2), computed at the first map
+    (0.3 s of quadrature that every importer of this module would otherwise pay)."""
     q = np.linspace(0.0, SUPPORT, n)
     return np.array([_phi(x) for x in q])
 
 
-PHI_TABLE = column_kernel_table()
 DQ = SUPPORT / (N_TABLE - 1)
 
 
@@ -160,7 +163,7 @@ def project(pos, h, weight, centre, width, pixels, axis="xy", depth=None, h_min=
     h_eff = np.maximum(h[sel], dx if h_min is None else float(h_min))
     img = _project(np.ascontiguousarray(pos[sel, a]), np.ascontiguousarray(pos[sel, b]), h_eff,
                    np.ascontiguousarray(w[sel]), centre[a] - 0.5 * width,
-                   centre[b] - 0.5 * width, dx, pixels, pixels, PHI_TABLE, DQ)
+                   centre[b] - 0.5 * width, dx, pixels, pixels, column_kernel_table(), DQ)
     return img[0] if single else img
 
 

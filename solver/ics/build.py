@@ -2,7 +2,8 @@
 
 1. ``parent``: the dark-matter-only selection run's ICs at z_start: the parent sphere, refined
    by ``select_factors`` within ``select_radii`` of its radius (the same noise as the zooms', so
-   the same universe, resolving the target with hundreds of particles), and its GRAFIC levels;
+   the same universe, resolving the target with hundreds of particles; the parent cells
+   beyond ``merge_radius`` merged 2 x 2 x 2, as in the zooms), and its GRAFIC levels;
 2. (the run to z = 0: ``python -m solver run`` with setup ``cosmological_ics``);
 3. ``candidates``: the ``candidates`` halos whose M200 is nearest the target, each with the
    Lagrangian masks of the parent cells of its particles within each refinement radius
@@ -48,6 +49,8 @@ ZOOM_KEYS = {
     "m200_tolerance": "a zoom's z = 0 M200 must lie within this fraction of the target",
     "clean_r200": "no low-resolution particle may lie within this many r200 of the zoom's halo",
     "mask_dilation": "parent cells by which the Lagrangian masks are dilated (the margin)",
+    "merge_radius": "fraction of the sphere's radius beyond which the parent cells are merged "
+                    "2 x 2 x 2 into one particle (1: none)",
 }
 LINKING_LENGTH = 0.2  # friends-of-friends, in mean interparticle spacings (Davis et al. 1985)
 MIN_MEMBERS = 20
@@ -118,6 +121,16 @@ def check(cfg, cosmo=None):
             f"radius ({cfg['search_radius']} of the sphere) reaches {reach / radius:.2f} of the "
             f"parent sphere's radius {radius / 1000:.1f} Mpc: the refined region must lie inside "
             f"(a larger box_mpc_h or a smaller search_radius)")
+    merge = cfg["merge_radius"]
+    if not (0 < merge <= 1 and (merge == 1 or n0 % 2 == 0)):
+        raise ValueError(f"zoom key 'merge_radius' = {merge} is not allowed: in (0, 1], below 1 "
+                         f"only for an even n_parent (2 x 2 x 2 blocks of its cells)")
+    inner = max([reach / radius, *sel_r])
+    if merge < 1 and merge < inner:
+        raise ValueError(f"zoom key 'merge_radius' = {merge} is not allowed: the refined regions "
+                         f"(the selection run's, and the zoom's within the search radius) reach "
+                         f"{inner:.2f} of the sphere's radius, and only unrefined cells beyond "
+                         f"them can be merged")
 
 
 def selection_levels(cfg):
@@ -136,7 +149,8 @@ def parent(cfg, cosmo):
     real = realise(cfg["seed"], cfg["box_mpc_h"], n0, grids, cosmo, cfg["z_start"])
     cells = zoom.level_cells(grids, masks, n0)
     state = cluster.make_state(real, cells, cosmo, cfg["z_start"], gas=False,
-                               softening_fraction=cfg["softening_fraction"], ids="lattice")
+                               softening_fraction=cfg["softening_fraction"], ids="lattice",
+                               merged=zoom.merged_cells(n0, cfg["merge_radius"]))
     return real, masks, state
 
 
@@ -226,7 +240,8 @@ def zoom_ics(cfg, masks, factors, cosmo, gas=True):
     cells = zoom.level_cells(grids, masks, n0)
     state = cluster.make_state(real, cells, cosmo, cfg["z_start"], gas=gas,
                                B_comoving_gauss=cfg["B_comoving_gauss"],
-                               softening_fraction=cfg["softening_fraction"])
+                               softening_fraction=cfg["softening_fraction"],
+                               merged=zoom.merged_cells(n0, cfg["merge_radius"]))
     return real, masks, state
 
 

@@ -7,7 +7,10 @@ displacement psi(q) (solver/ics/grf.py) starts, in the solver's physical coordin
     r = a (q + psi),    v = H r + a H f psi          (f = dln D/dln a at z_start),
 
 with the mass of its cell at the mean matter density and a comoving softening proportional to
-its level's spacing. The finest level is split into dark matter and gas, masses in the ratio
+its level's spacing. Far from the halo, the parent cells of ``merged`` (solver/ics/zoom.py
+``merged_cells``) are merged 2 x 2 x 2: one particle at the centre of mass of the block's
+members (q and psi averaged), their summed mass and mean velocity, so mass and momentum are
+kept; its softening is that of the doubled spacing. The finest level is split into dark matter and gas, masses in the ratio
 (Omega_m - Omega_b) : Omega_b, offset along the cell diagonal by half a cell in total so that the
 pair's centre of mass is q (both keep the node's displacement). The gas starts at the mean
 baryon density, at the CMB-decoupled temperature (Cosmology.gas_temperature) and with a uniform
@@ -19,7 +22,7 @@ from astropy import units as u
 from ..state import Box, State
 from ..units import COSMO, specific_energy
 from . import grafic
-from .zoom import cell_centres, level_masks, on_grid
+from .zoom import cell_centres, level_masks, on_grid, sphere_mask
 
 
 def _to_kpc(x_mpc_h, cosmo):
@@ -34,37 +37,75 @@ def _level_particles(real, level, cells):
     return q, psi
 
 
+def _lattice_ids(real, level, cells):
+    """Each cell's lowest-corner descendant on the finest level's global grid (n = n0 F_finest),
+    1 + (i n + j) n + k."""
+    g, finest = real.grids[level], real.grids[-1].factor
+    n_fine, r = real.n0 * finest, finest // g.factor
+    idx = [((lo + i) * r) % n_fine for lo, i in zip(g.lo, np.nonzero(cells))]
+    return 1 + (idx[0] * n_fine + idx[1]) * n_fine + idx[2]
+
+
+def _blocks(cells):
+    """The 2 x 2 x 2 block (0 .. n_blocks - 1) of each cell of the level-0 ``cells`` (in C
+    order, as _level_particles gives them) and each block's member count."""
+    i, j, k = np.nonzero(cells)
+    nb = (cells.shape[0] + 1) // 2
+    _, block, count = np.unique(((i // 2) * nb + j // 2) * nb + k // 2, return_inverse=True,
+                                return_counts=True)
+    return block, count
+
+
 def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_fraction=0.025,
-               hfact=1.2, gamma=5.0 / 3.0, ids=None):
+               hfact=1.2, gamma=5.0 / 3.0, ids=None, merged=None):
     """The particle state at redshift z: one particle a cell of ``cells`` (per level, a boolean
-    array on its region), gas split off the finest level when ``gas``. IDs are a running
-    number (gas first), or with ``ids == 'lattice'`` (dark matter only) each cell's
-    lowest-corner descendant on the finest level's global grid, 1 + (i n + j) n + k with
-    n = n0 F_finest: so the particles of a multi-level selection run trace back to their level-0
+    array on its region), gas split off the finest level when ``gas``, the level-0 cells of
+    ``merged`` (a level-0 mask of whole 2 x 2 x 2 blocks) one particle a block. IDs are a
+    running number (gas first), or with ``ids == 'lattice'`` (dark matter only) each cell's
+    lowest-corner descendant on the finest level's global grid (a merged block's: its lowest
+    member's): so the particles of a multi-level selection run trace back to their level-0
     cells (``parent_cells``), and a single-level parent's IDs are 1 + the cell's flat index."""
     a = 1.0 / (1.0 + z)
     H, f = cosmo.hubble(z), cosmo.growth_rate(z)
     rho_m = cosmo.omega_m * cosmo.rho_crit(0.0)  # comoving mean matter density
     finest = len(real.grids) - 1
     fb = cosmo.omega_b / cosmo.omega_m if gas else 0.0
-    parts = []  # (q, psi, mass, soft) in code units, comoving
+    cells = list(cells)
+    if merged is not None:
+        if (merged & ~cells[0] & sphere_mask(real.n0)).any():
+            raise ValueError("the merged parent cells reach a refined region (a larger "
+                             "'coarse_radius')")
+        merged = merged & cells[0]
+        cells[0] = cells[0] & ~merged
+    parts = []  # (q, psi, mass, soft, lattice IDs) in code units, comoving
     for level, c in enumerate(cells):
         q, psi = (_to_kpc(x, cosmo) for x in _level_particles(real, level, c))
         dx = _to_kpc(real.dx(level), cosmo)
         m = rho_m * dx ** 3
+        lattice = _lattice_ids(real, level, c)
         if level == finest and fb:
             off = 0.5 * dx * np.ones(3)
-            parts.insert(0, (q + (1.0 - fb) * off, psi, fb * m, softening_fraction * dx))
-            parts.append((q - fb * off, psi, (1.0 - fb) * m, softening_fraction * dx))
+            parts.insert(0, (q + (1.0 - fb) * off, psi, fb * m, softening_fraction * dx, None))
+            parts.append((q - fb * off, psi, (1.0 - fb) * m, softening_fraction * dx, lattice))
         else:
-            parts.append((q, psi, m, softening_fraction * dx))
+            parts.append((q, psi, m, softening_fraction * dx, lattice))
+    if merged is not None and merged.any():
+        q, psi = (_to_kpc(x, cosmo) for x in _level_particles(real, 0, merged))
+        block, count = _blocks(merged)
+        def mean(x):
+            return np.stack([np.bincount(block, x[:, d]) for d in range(3)], 1) / count[:, None]
+        first = np.full(len(count), np.iinfo(np.int64).max)
+        np.minimum.at(first, block, _lattice_ids(real, 0, merged))
+        dx = _to_kpc(real.dx(0), cosmo)
+        parts.append((mean(q), mean(psi), rho_m * dx ** 3 * count, softening_fraction * 2 * dx,
+                      first))
     n = sum(len(p[0]) for p in parts)
     n_gas = len(parts[0][0]) if fb else 0
     extent = 1.5 * _to_kpc(0.5 * real.box, cosmo)  # the nominal (open) box holds the sphere
     st = State.allocate(n, Box.make(3, [-extent] * 3, [extent] * 3, periodic=False), gamma,
                         n_gas=n_gas)
     i = 0
-    for q, psi, m, soft in parts:
+    for q, psi, m, soft, _ in parts:
         s = slice(i, i + len(q))
         st.pos[s] = a * (q + psi)
         st.vel[s] = H * st.pos[s] + a * H * f * psi
@@ -74,14 +115,7 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
     if ids == "lattice":
         if gas:
             raise ValueError("lattice IDs are for dark-matter-only states")
-        finest = real.grids[-1].factor
-        n_fine = real.n0 * finest
-        parts_ids = []
-        for g, c in zip(real.grids, cells):
-            r = finest // g.factor
-            idx = [((lo + i) * r) % n_fine for lo, i in zip(g.lo, np.nonzero(c))]
-            parts_ids.append(1 + (idx[0] * n_fine + idx[1]) * n_fine + idx[2])
-        st.ids[:] = np.concatenate(parts_ids)
+        st.ids[:] = np.concatenate([p[4] for p in parts])
     else:
         st.ids[:] = 1 + np.arange(n)
     if n_gas:

@@ -8,7 +8,10 @@ the level-0 cells of its mask by the cumulative factor F_l (2 and 4 for `standar
 `high`: 8x, 64x and 512x lower masses); its region is the mask's bounding cube plus MARGIN cells
 of level l-1 (solver/ics/grf.py), or the whole periodic box where that would not fit. A particle
 sits at every cell centre of the finest level whose mask holds the cell: level 0 fills the
-sphere outside mask 1, level l the cells of mask l outside mask l+1.
+sphere outside mask 1, level l the cells of mask l outside mask l+1. Beyond ``merge_radius``
+of the sphere's radius, far from the halo, level 0's cells are merged 2 x 2 x 2 into one
+particle (``merged_cells``): the tidal field there needs no finer sampling, and at the ci
+scale these cells were 80% of the particles and most of the updates.
 
 The noise hierarchy is dyadic (``dyadic``): a factor of 8 after 2 is reached through a level of
 4 on the same mask, which carries no particles. So every resolution of a zoom, and the
@@ -42,6 +45,18 @@ def sphere_mask(n0, fraction=1.0):
     c = (np.arange(n0) + 0.5) - 0.5 * n0
     x, y, z = np.meshgrid(c, c, c, indexing="ij", sparse=True)
     return x ** 2 + y ** 2 + z ** 2 < (fraction * 0.5 * n0) ** 2
+
+
+def merged_cells(n0, fraction):
+    """Level-0 cells merged 2 x 2 x 2 into one particle (solver/ics/cluster.py): the sphere's
+    cells in the blocks whose centre lies beyond ``fraction`` of its radius; none for
+    fraction >= 1. n0 must be even."""
+    if fraction >= 1:
+        return np.zeros((n0,) * 3, bool)
+    c = 2.0 * np.arange(n0 // 2) + 1.0 - 0.5 * n0
+    x, y, z = np.meshgrid(c, c, c, indexing="ij", sparse=True)
+    far = x ** 2 + y ** 2 + z ** 2 >= (fraction * 0.5 * n0) ** 2
+    return far.repeat(2, 0).repeat(2, 1).repeat(2, 2) & sphere_mask(n0)
 
 
 def lagrangian_mask(ids, n0, dilate=1):

@@ -20,7 +20,8 @@ properties:
         additionalProperties: false
         required: [box_mpc_h, n_parent, seed, z_start, target_m200_msun, refine_r200, factors,
                    search_radius, softening_fraction, B_comoving_gauss, select_factors,
-                   select_radii, candidates, m200_tolerance, clean_r200, mask_dilation]
+                   select_radii, candidates, m200_tolerance, clean_r200, mask_dilation,
+                   merge_radius]
         properties:
           box_mpc_h: {type: number, exclusiveMinimum: 0}
           n_parent: {type: integer, minimum: 8}
@@ -47,6 +48,7 @@ properties:
           m200_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
           clean_r200: {type: number, exclusiveMinimum: 0}
           mask_dilation: {type: integer, minimum: 0}
+          merge_radius: {type: number, exclusiveMinimum: 0, maximum: 1}
       job:
         type: object
         required: [threads, resources]
