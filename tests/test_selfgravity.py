@@ -15,15 +15,17 @@ def lagrangian_radii(pos, mass, fractions=(0.1, 0.5, 0.9)):
 
 
 def test_plummer_sphere_stays_in_equilibrium(simulate, tmp_path):
-    """N = 8192, 10 crossing times. Lagrangian radii (10, 50, 90% of the mass): the sampling noise
-    of a radius is dln r = (dln M/dln r)^-1 sqrt(X (1 - X)/N)/X, 1.4%, 1.0% and 1.9% at N = 8192
+    """N = 8192, 5 crossing times (10 until 2026-12-18, halved for the CI's 25 minutes: a biased
+    force or integrator shows within a few crossing times). Lagrangian radii (10, 50, 90% of the
+    mass): the sampling noise of a radius is dln r = (dln M/dln r)^-1 sqrt(X (1 - X)/N)/X, 1.4%, 1.0% and 1.9% at N = 8192
     (the slope 3/(1 + r^2/a^2) of the Plummer M(r)); a radius at a later time is an independent
     sample as orbits phase-mix, so the changes scatter by sqrt(2) of that, and 5% is 2.6 sigma
     at 90%. Two-body relaxation (t_rh ~ 0.1 N/ln(0.4 N) t_cross ~ 100 t_cross) is negligible.
     Energy: leapfrog with eta = 0.025 and 0.3% rms tree force errors conserve E to 0.5%."""
-    _, diag = simulate(setup="plummer", n_particles=8192, softening=0.02)
+    _, diag = simulate(setup="plummer", n_particles=8192, softening=0.02, t_end=5 * T_CROSS,
+                       output_times=[k * T_CROSS for k in range(6)])
     snaps = sorted((tmp_path / "run" / "snapshots").glob("snap_*.h5"))
-    assert len(snaps) == 11
+    assert len(snaps) == 6
     first, _ = read_snapshot(snaps[0])
     r0 = lagrangian_radii(first.pos, first.mass)
     for path in snaps[1:]:
