@@ -66,7 +66,8 @@ def test_resume_refuses_rewritten_initial_conditions(tmp_path):
 
     cosmo = Cosmology()
     cfg = {"box_mpc_h": 20.0, "n_parent": 8, "seed": 1, "z_start": 60.0,
-           "softening_fraction": 0.05, "select_factors": [], "select_radii": []}
+           "softening_fraction": 0.05, "select_factors": [], "select_radii": [],
+           "merge_radius": 1.0}
     ics = tmp_path / "ics.h5"
     build.write_ics(ics, build.parent(cfg, cosmo)[2], cosmo, 60.0, cfg)
     p, setup = resolve({"setup": "cosmological_ics", "ics_file": str(ics), "z_end": 50.0,
