@@ -7,6 +7,7 @@ from scipy.spatial import cKDTree
 
 from solver.cosmology import Cosmology
 from solver.ics import build, cluster, grafic, zoom
+from solver.gravity import direct_summation
 from solver.ics.grf import Grid, level_noise, power_spectrum, realise
 from solver.units import COSMO as UNITS
 
@@ -137,26 +138,17 @@ def test_refined_ics_conserve_mass_and_split_gas(small_zoom):
     assert np.all(st.u[g] > 0) and np.all(st.ids > 0) and len(np.unique(st.ids)) == st.n
 
 
-def _direct_accel(targets, pos, mass, soft, G):
-    """Plummer-softened direct-sum accelerations at ``targets`` (the sources' softening)."""
-    acc = np.empty_like(targets)
-    for s in range(0, len(targets), 64):
-        d = pos[None] - targets[s:s + 64, None]
-        r2 = (d ** 2).sum(-1) + soft[None] ** 2
-        acc[s:s + 64] = G * (mass[None, :, None] * d / r2[..., None] ** 1.5).sum(1)
-    return acc
-
-
 def test_merged_parent_cells_keep_mass_momentum_and_the_inner_tidal_field(small_zoom):
     """Beyond merge_radius the parent cells become one particle per 2 x 2 x 2 block (zoom
     .merged_cells): the same mass, centre of mass and peculiar momentum, the same particles
     inside, and the same force on the finest particles up to the blocks' higher multipoles
     (a cube of 8 equal masses has no quadrupole; the Zel'dovich displacements and the partial
-    blocks at the sphere's surface give one). Measured (merge_radius 0.7 of 16 cells, the blobs
-    within 4.2 cells of the centre, z = 60): rms error 1.3e-3 of the peculiar acceleration (the
-    total minus the homogeneous sphere's -4 pi G rho r / 3), radial bias 2.2e-5 of the total.
-    Bounds: 1e-2 (the blocks' relative quadrupole seen from >= 7 cells, (1 / 7)^2 / 2) and the
-    gravity solver's own 1e-4 radial bias (tests/test_treepm.py)."""
+    blocks at the sphere's surface give one). Measured by direct summation with the solver's
+    softening (merge_radius 0.7 of the 16-cell radius, the blobs within 4.2 cells of the centre,
+    z = 60): rms error 1.4e-3 of the peculiar acceleration (the total minus the homogeneous
+    sphere's -4 pi G rho r / 3), radial bias 3.4e-5 of the total. Bounds: 1e-2 (the blocks'
+    relative quadrupole seen from >= 7 cells, (1 / 7)^2 / 2) and the gravity solver's own 1e-4
+    radial bias (tests/test_treepm.py)."""
     CFG, masks = small_zoom
     n0 = CFG["n_parent"]
     cfg = {**CFG, "merge_radius": 0.7}
@@ -177,11 +169,11 @@ def test_merged_parent_cells_keep_mass_momentum_and_the_inner_tidal_field(small_
     # the particles left unmerged are the same particles
     keep = {tuple(p) for p in np.round(full.pos, 6)}
     assert all(tuple(p) in keep for p in np.round(st.pos[~heavy], 6))
-    # the force on the finest particles
-    fine = full.mass == full.mass.min()
-    targets = full.pos[fine][::4]
+    # the force on the finest particles (the same particles, in the same order, in both)
     a = 1 / (1 + Z)
-    acc = [_direct_accel(targets, s.pos, s.mass, a * s.soft, UNITS.G) for s in (full, st)]
+    acc = [direct_summation(s.pos, s.mass, a * s.soft, np.flatnonzero(s.mass == s.mass.min())
+                            [::4], UNITS.G)[0] for s in (full, st)]
+    targets = full.pos[full.mass == full.mass.min()][::4]
     rho = COSMO.omega_m * COSMO.rho_crit(0.0) / a ** 3
     peculiar = acc[0] + 4 * np.pi / 3 * UNITS.G * rho * targets
     err = np.sqrt(((acc[1] - acc[0]) ** 2).sum(1).mean() / (peculiar ** 2).sum(1).mean())

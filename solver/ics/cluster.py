@@ -10,11 +10,12 @@ with the mass of its cell at the mean matter density and a comoving softening pr
 its level's spacing. Far from the halo, the parent cells of ``merged`` (solver/ics/zoom.py
 ``merged_cells``) are merged 2 x 2 x 2: one particle at the centre of mass of the block's
 members (q and psi averaged), their summed mass and mean velocity, so mass and momentum are
-kept; its softening is that of the doubled spacing. The finest level is split into dark matter and gas, masses in the ratio
-(Omega_m - Omega_b) : Omega_b, offset along the cell diagonal by half a cell in total so that the
-pair's centre of mass is q (both keep the node's displacement). The gas starts at the mean
-baryon density, at the CMB-decoupled temperature (Cosmology.gas_temperature) and with a uniform
-seed field along x of B_comoving (1 + z)^2 physical, which is divergence free.
+kept; its softening is that of the doubled spacing. The finest level is split into dark matter
+and gas, masses in the ratio (Omega_m - Omega_b) : Omega_b, offset along the cell diagonal by
+half a cell in total so that the pair's centre of mass is q (both keep the node's
+displacement). The gas starts at the mean baryon density, at the CMB-decoupled temperature
+(Cosmology.gas_temperature) and with a uniform seed field along x of B_comoving (1 + z)^2
+physical, which is divergence free.
 """
 import numpy as np
 from astropy import units as u
@@ -56,6 +57,11 @@ def _blocks(cells):
     return block, count
 
 
+def _block_means(block, count, x):
+    """The mean of the rows of x (n, 3) over each block."""
+    return np.stack([np.bincount(block, x[:, d]) for d in range(3)], axis=1) / count[:, None]
+
+
 def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_fraction=0.025,
                hfact=1.2, gamma=5.0 / 3.0, ids=None, merged=None):
     """The particle state at redshift z: one particle a cell of ``cells`` (per level, a boolean
@@ -74,7 +80,7 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
     if merged is not None:
         if (merged & ~cells[0] & sphere_mask(real.n0)).any():
             raise ValueError("the merged parent cells reach a refined region (a larger "
-                             "'coarse_radius')")
+                             "'merge_radius')")
         merged = merged & cells[0]
         cells[0] = cells[0] & ~merged
     parts = []  # (q, psi, mass, soft, lattice IDs) in code units, comoving
@@ -92,13 +98,11 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
     if merged is not None and merged.any():
         q, psi = (_to_kpc(x, cosmo) for x in _level_particles(real, 0, merged))
         block, count = _blocks(merged)
-        def mean(x):
-            return np.stack([np.bincount(block, x[:, d]) for d in range(3)], 1) / count[:, None]
         first = np.full(len(count), np.iinfo(np.int64).max)
         np.minimum.at(first, block, _lattice_ids(real, 0, merged))
         dx = _to_kpc(real.dx(0), cosmo)
-        parts.append((mean(q), mean(psi), rho_m * dx ** 3 * count, softening_fraction * 2 * dx,
-                      first))
+        parts.append((_block_means(block, count, q), _block_means(block, count, psi),
+                      rho_m * dx ** 3 * count, softening_fraction * 2 * dx, first))
     n = sum(len(p[0]) for p in parts)
     n_gas = len(parts[0][0]) if fb else 0
     extent = 1.5 * _to_kpc(0.5 * real.box, cosmo)  # the nominal (open) box holds the sphere
