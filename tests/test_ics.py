@@ -182,6 +182,10 @@ def test_merged_parent_cells_keep_mass_momentum_and_the_inner_tidal_field(small_
     assert err < 1e-2 and abs(bias) < 1e-4, (err, bias)
     with pytest.raises(ValueError, match="merge_radius"):
         build.check({**CFG, "merge_radius": 0.2}, COSMO)
+    # merged cells within MERGE_MARGIN cells of the refined region are refused where the masks
+    # are known (check() sees only a lower bound of the region)
+    with pytest.raises(ValueError, match="merge_radius"):
+        build.zoom_ics({**CFG, "merge_radius": 0.4}, masks, [2, 4], COSMO, gas=False)
 
 
 def test_grafic_files_round_trip_with_the_cosmology(tmp_path, small_zoom):

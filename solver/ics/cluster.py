@@ -19,11 +19,19 @@ physical, which is divergence free.
 """
 import numpy as np
 from astropy import units as u
+from scipy import ndimage
 
 from ..state import Box, State
 from ..units import COSMO, specific_energy
 from . import grafic
 from .zoom import cell_centres, level_masks, on_grid, sphere_mask
+
+
+# parent cells (centre to centre) that must separate a merged cell from a refined one. Measured
+# on the ci zoom (benchmarks/GRAVITY.md), the merged blocks' radial force bias on the finest
+# particles: 1.1e-4 at 2.2 cells, 9.3e-5 at 2.4, 4.0e-5 at 3.2, against the 1e-4 the gravity
+# solver is held to
+MERGE_MARGIN = 3.0
 
 
 def _to_kpc(x_mpc_h, cosmo):
@@ -77,11 +85,13 @@ def make_state(real, cells, cosmo, z, gas=True, B_comoving_gauss=0.0, softening_
     finest = len(real.grids) - 1
     fb = cosmo.omega_b / cosmo.omega_m if gas else 0.0
     cells = list(cells)
-    if merged is not None:
-        if (merged & ~cells[0] & sphere_mask(real.n0)).any():
-            raise ValueError("the merged parent cells reach a refined region (a larger "
-                             "'merge_radius')")
-        merged = merged & cells[0]
+    if merged is not None and merged.any():
+        refined = sphere_mask(real.n0) & ~cells[0]
+        gap = ndimage.distance_transform_edt(~refined)[merged].min() if refined.any() else np.inf
+        if gap < MERGE_MARGIN:
+            raise ValueError(f"zoom key 'merge_radius': a merged parent cell lies {gap:.2f} "
+                             f"cells from a refined one, closer than {MERGE_MARGIN} (a larger "
+                             f"merge_radius)")
         cells[0] = cells[0] & ~merged
     parts = []  # (q, psi, mass, soft, lattice IDs) in code units, comoving
     for level, c in enumerate(cells):
