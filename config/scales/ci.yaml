@@ -58,18 +58,16 @@ idealized:
 # 2.15e13 with the longer steps; 5 r200 undilated gave -22%, which the candidate check refused);
 # the six runs 1.97e13-1.98e13, the two high ones 18% lighter (not yet the same cluster). As in
 # the paper, `high` refines further only an inner region (3 r200 here; standard's [2, 2] adds no
-# level there). Beyond 0.9 of the radius the parent cells are merged 2 x 2 x 2 (merge_radius; the
-# nearest radius that keeps them 3 cells from the selection run's refined region, MERGE_MARGIN):
-# the standard zoom 8,903 -> 7,418 particles, high 16,159 -> 14,818, the selection run
-# 18,184 -> 16,744; radial force bias on the finest particles 1.4e-5 (benchmarks/GRAVITY.md).
-# 0.7 (4,887 particles, the ci DAG 22:14 -> 19:24) biased it by 1.1e-4, above the 1e-4 bound
+# level there). merge_radius stays 1 (no merging): 0.7 biased the force on the finest particles
+# by 1.1e-4 (above the 1e-4 bound), and at 0.9 (bias 1.4e-5) candidate 0's check ended at
+# +12.2%, outside the tolerance (benchmarks/GRAVITY.md)
 zoom:
   ics: {box_mpc_h: 48.0, n_parent: 24, seed: 1, z_start: 60.0, target_m200_msun: 2.0e+13,
         refine_r200: [8, 3], factors: {standard: [2, 2], high: [2, 4]}, search_radius: 0.5,
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11,
         select_factors: [2], select_radii: [0.6], candidates: 3,
         m200_tolerance: 0.1, clean_r200: 3.0,
-        mask_dilation: 0, merge_radius: 0.9}
+        mask_dilation: 0, merge_radius: 1.0}
   job: {threads: 1, resources: {mem_mb: 2000, runtime: 5}}
   parent:
     params: {}
