@@ -1,13 +1,20 @@
 """The background cosmology (WMAP5, the paper's sec. 4: h = 0.72, Omega_m = 0.26, Omega_b = 0.044,
 sigma_8 = 0.8, n_s = 0.96) in the code units of solver/units.py.
 
-The cosmological runs integrate an isolated sphere in physical coordinates (GCD+ style), so the
-only background term in the equations of motion is the cosmological constant's repulsion
-(Friedmann's acceleration equation for a homogeneous sphere):
+The cosmological runs integrate an isolated sphere in physical coordinates r (GCD+ style):
 
-    d^2 r/dt^2 = -grad phi + Omega_Lambda H0^2 r,
+    d^2 r/dt^2 = -grad phi + Omega_Lambda H0^2 r.
 
-and a(t) is needed only to label outputs. Ages, H(z) and a(t) come from astropy.cosmology
+A homogeneous sphere follows r = a(t) x (Friedmann's acceleration equation,
+a''/a = H0^2 (Omega_L - Omega_m / (2 a^3))), so the integrator (solver/integrate.py) moves the
+Hubble flow exactly and steps only the peculiar motion, as comoving codes do (GADGET-2,
+Springel 2005 sec. 3): with x = r/a and the canonical momentum p = a (v - H r),
+
+    dx/dt = p / a^2,    dp/dt = a^2 [-grad phi + Omega_m H0^2 r / (2 a^3)] / a,
+
+where the bracket is the peculiar acceleration: the sphere's gravity minus that of the uniform
+background (4 pi G rho_m / 3 = Omega_m H0^2 / (2 a^3) per unit radius) and the Lambda term
+cancelled against a''/a. Ages, H(z) and a(t) come from astropy.cosmology
 (FlatLambdaCDM, Tcmb0 = 0: matter and Lambda only, as the sphere's equations), the linear growth
 factor and power spectrum from colossus with the same parameters (relativistic species off).
 """
@@ -19,6 +26,7 @@ from astropy import units as u
 
 from .units import COSMO
 
+_GAUSS8 = np.polynomial.legendre.leggauss(8)
 WMAP5 = {"h": 0.72, "omega_m": 0.26, "omega_b": 0.044, "sigma8": 0.8, "n_s": 0.96}
 
 
@@ -41,7 +49,7 @@ class Cosmology:
     def omega_lambda(self):
         return 1.0 - self.omega_m
 
-    @property
+    @functools.cached_property
     def H0(self):
         """H0 in code units (1 / code time)."""
         return float((self.astropy.H0 * COSMO.time).decompose())
@@ -55,6 +63,31 @@ class Cosmology:
         """Omega_Lambda H0^2: the acceleration per unit radius of the cosmological constant."""
         return self.omega_lambda * self.H0 ** 2
 
+    def scale_factor(self, t):
+        """a(t) = (Omega_m/Omega_L)^(1/3) sinh^(2/3)(3/2 sqrt(Omega_L) H0 t), exact for matter
+        and Lambda."""
+        ol = self.omega_lambda
+        return (self.omega_m / ol) ** (1 / 3) * np.sinh(1.5 * np.sqrt(ol) * self.H0 * t) ** (2 / 3)
+
+    def hubble_of_a(self, a):
+        """H = H0 sqrt(Omega_m a^-3 + Omega_L) (the same as hubble(1/a - 1), without astropy:
+        the integrator asks at every step)."""
+        return self.H0 * np.sqrt(self.omega_m / a ** 3 + self.omega_lambda)
+
+    def drift_factor(self, t0, t1):
+        """The comoving drift factor int_t0^t1 dt / a^2 (GADGET-2's), by 8-point Gauss-Legendre
+        quadrature: a^-2 is smooth on any step, and for a step of 0.1 in ln a the rule is exact
+        to 1e-15 (tests/test_cosmology.py)."""
+        x, w = _GAUSS8
+        half = 0.5 * (t1 - t0)
+        return half * float(np.sum(w / self.scale_factor(t0 + half * (x + 1.0)) ** 2))
+
+    def background_term(self, a):
+        """Omega_m H0^2 / (2 a^3): per unit radius, the acceleration that turns the sphere's
+        gravity and the Lambda term into the peculiar acceleration (Lambda - a''/a; module
+        docstring)."""
+        return 0.5 * self.omega_m * self.H0 ** 2 / a ** 3
+
     def rho_crit(self, z):
         """Critical density 3 H(z)^2 / (8 pi G) in code units."""
         return 3.0 * self.hubble(z) ** 2 / (8.0 * np.pi * COSMO.G)
@@ -64,12 +97,9 @@ class Cosmology:
         return float(self.astropy.age(z).to_value(u.s) / COSMO.time.to_value(u.s))
 
     def redshift(self, t):
-        """The redshift at age t (code units), the inverse of ``time``: for matter and Lambda
-        a(t) = (Omega_m/Omega_L)^(1/3) sinh^(2/3)(3/2 sqrt(Omega_L) H0 t) (exact; the tests
+        """The redshift at age t (code units), the inverse of ``time`` (scale_factor; the tests
         check it against astropy's ages)."""
-        ol = self.omega_lambda
-        a = (self.omega_m / ol) ** (1 / 3) * np.sinh(1.5 * np.sqrt(ol) * self.H0 * t) ** (2 / 3)
-        z = 1.0 / a - 1.0
+        z = 1.0 / self.scale_factor(t) - 1.0
         return 0.0 if abs(z) < 1e-12 else float(z)
 
     @functools.cached_property

@@ -11,6 +11,12 @@ The run is cut into synchronisation intervals between consecutive output and dia
 Each interval starts from a synchronised state with a full force evaluation, so a run resumed from
 a snapshot repeats exactly what the uninterrupted run does.
 
+Cosmological runs keep physical positions and velocities but step only the peculiar motion: the
+drift moves the Hubble flow of the background exactly (timestep.drift) and acc is the peculiar
+acceleration (_gravity), which is the comoving leapfrog of GADGET-2 written in physical variables
+(solver/cosmology.py). A homogeneous sphere then expands as a(t) at any step, so max_dlna bounds
+only the error of the peculiar motion (tests/test_cosmological.py).
+
 TreePM (``pm_mesh`` > 0): the long-range gravity of solver/pm.py is a kick of its own on the
 longest step (the PM step, at whose ends every particle is synchronised), as in GADGET-2
 (Springel 2005, sec. 4): a closing and an opening half kick of every particle at each PM step's
@@ -80,6 +86,7 @@ class Simulation:
         self.steps_since_gravity_build = REBUILD_EVERY
         self.lambda_term = 0.0 if self.cosmo is None else self.cosmo.lambda_term
         self.dt_tick = 0.0
+        self._t_sync = state.time  # the time of the last synchronisation (ti = 0)
         self._seen = np.zeros(state.n, np.bool_)  # scratch of _predict
         self._wake_end = np.full(state.n, -1, np.int64)  # scratch of wake_neighbours
         # signal speeds and lap u, written for the active gas by sph_forces, zero for dark matter
@@ -148,7 +155,7 @@ class Simulation:
         else:
             lists = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
         if self.gravity:
-            self._gravity(targets)
+            self._gravity(targets, self._t_sync + ti_now * self.dt_tick)
         n_dm = targets.shape[0] - gas_targets.shape[0]
         offsets, counts, nbrs = lists
         lists = (np.concatenate([offsets, np.zeros(n_dm, np.int64)]),
@@ -192,9 +199,11 @@ class Simulation:
         predict(idx, ti_now, self.dt_tick, s.vel, s.vel_pred, s.acc, s.u, s.u_pred, s.dudt, s.B,
                 s.B_pred, s.dBdt, s.psi, s.psi_pred, s.dpsidt, s.ti_begin, s.ti_step)
 
-    def _gravity(self, targets):
-        """Softened tree gravity from every particle on the targets (added to acc), and the
-        cosmological constant's Omega_Lambda H0^2 r in cosmological runs."""
+    def _gravity(self, targets, t):
+        """Softened tree gravity from every particle on the targets (added to acc) at time t;
+        in cosmological runs acc is the peculiar acceleration, the gravity plus
+        Omega_m H0^2 r / (2 a^3) (the uniform background's pull and the Lambda term against
+        a''/a: solver/cosmology.py), because the drift moves the Hubble flow exactly."""
         s = self.state
         # the tree keeps its own particle order, rebuilt after every SPH sort (a refit keeps the
         # leaves, which must hold the same particles); mass and softening are re-gathered as the
@@ -219,8 +228,9 @@ class Simulation:
         s.acc_grav[targets] = acc + s.acc_long[targets]
         s.acc[targets] += acc
         s.phi[targets] = phi + s.phi_long[targets]
-        if self.lambda_term:
-            s.acc[targets] += self.lambda_term * s.pos[targets]
+        if self.cosmo is not None:
+            s.acc[targets] += self.cosmo.background_term(self.cosmo.scale_factor(t)) \
+                * s.pos[targets]
 
     def _mesh_field(self):
         """The long-range acceleration and potential of every particle (acc_long, phi_long) at
@@ -257,6 +267,7 @@ class Simulation:
     def _synchronise(self):
         """Every particle at the start of a step of zero length, predicted = evolved values."""
         s = self.state
+        self._t_sync = s.time
         s.ti_begin[:] = 0
         s.ti_step[:] = 0
         s.vel_pred[:] = s.vel
@@ -317,8 +328,7 @@ class Simulation:
             s.timebin[targets] = TICK_BITS - np.log2(steps).astype(np.int8)
             slot[targets] = -1
             ti_next = next_end(s.ti_begin, s.ti_step)
-            drift((ti_next - ti) * dt_tick, s.pos, s.vel, s.rho, s.h, s.divv, s.frozen,
-                  s.box.ndim)
+            self._drift(t0 + ti * dt_tick, t0 + ti_next * dt_tick)
             ti = ti_next
             self.n_steps += 1
             self._check_finite(targets, t0 + ti * dt_tick)
@@ -397,6 +407,18 @@ class Simulation:
             return s.soft
         z = self.cosmo.redshift(s.time)
         return s.soft * min(1.0, (1.0 + self.p["z_soft_physical"]) / (1.0 + z))
+
+    def _drift(self, t, t_end):
+        """Every particle from t to t_end (timestep.drift; the Hubble flow exactly in
+        cosmological runs)."""
+        s = self.state
+        if self.cosmo is None:
+            drift(t_end - t, s.pos, s.vel, s.rho, s.h, s.divv, s.frozen, s.box.ndim)
+            return
+        c = self.cosmo
+        a, a_end = c.scale_factor(t), c.scale_factor(t_end)
+        drift(t_end - t, s.pos, s.vel, s.rho, s.h, s.divv, s.frozen, s.box.ndim, a_end / a,
+              c.hubble_of_a(a), c.hubble_of_a(a_end), a_end * a * c.drift_factor(t, t_end))
 
     def _kick(self, targets, dt_old, dt_new):
         s = self.state

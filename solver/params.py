@@ -113,8 +113,8 @@ COMMON = {
     "cosmology": Key(dict(WMAP5), f"a mapping with the keys {sorted(WMAP5)}, numbers",
                      lambda v: isinstance(v, dict) and set(v) == set(WMAP5)
                      and all(number(0)(x) for x in v.values())),
-    "max_dlna": Key(0.01, "a number in (0, 0.1] (largest step in ln a; leapfrog's error in "
-                    "the Hubble expansion scales as its square)", number(0, 0.1, lo_open=True)),
+    "max_dlna": Key(0.025, "a number in (0, 0.1] (largest step in ln a; the peculiar motion's "
+                    "leapfrog error scales as its square)", number(0, 0.1, lo_open=True)),
     "z_soft_physical": Key(0.0, "a redshift >= 0 (softening comoving before it, physical after)",
                            number(0)),
 }

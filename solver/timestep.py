@@ -127,19 +127,35 @@ def kick(targets, dt_old, dt_new, vel, vel_pred, u, u_pred, B, B_pred, psi, psi_
 
 
 @njit(cache=True, parallel=True)
-def drift(dt, pos, vel, rho, h, divv, frozen, ndim):
+def drift(dt, pos, vel, rho, h, divv, frozen, ndim, expansion=1.0, hubble=0.0, hubble_end=0.0,
+          shift=-1.0):
     """Drift every particle by dt (only along the ndim used axes: in 1D/2D v_y, v_z stay physical
     components of a plane-symmetric flow), with h from the continuity equation,
     d ln h/dt = (div v)/d, and rho h^d kept fixed, as rho = m (hfact/h)^d has it (one exp per
     particle: the exp was most of the drift's cost). The other fields are predicted on demand
-    (predict)."""
+    (predict).
+
+    Cosmological runs (expansion = a_end/a, hubble = H, hubble_end = H_end, shift =
+    a_end a int dt/a^2) move the Hubble flow exactly: the peculiar velocity w = v - H r keeps
+    p = a w (no peculiar force acts in a drift) and x = r/a moves by p int dt/a^2, so
+        r_end = expansion r + shift w,   v_end = H_end r_end + w / expansion,
+    and h grows with a, times the continuity equation's peculiar part, div v - d H. The
+    defaults (shift < 0: dt) give the plain drift r += v dt."""
+    if shift < 0.0:
+        shift = dt
+    decay = 1.0 / expansion
     for i in prange(pos.shape[0]):
+        if frozen[i]:
+            for k in range(ndim):
+                pos[i, k] += vel[i, k] * dt
+            continue
         for k in range(ndim):
-            pos[i, k] += vel[i, k] * dt
-        if not frozen[i]:
-            f = np.exp(divv[i] * dt / ndim)
-            h[i] *= f
-            rho[i] /= hpow(f, ndim)
+            w = vel[i, k] - hubble * pos[i, k]
+            pos[i, k] = expansion * pos[i, k] + shift * w
+            vel[i, k] = hubble_end * pos[i, k] + decay * w
+        f = expansion * np.exp((divv[i] - ndim * hubble) * dt / ndim)
+        h[i] *= f
+        rho[i] /= hpow(f, ndim)
 
 
 @njit(cache=True)

@@ -51,6 +51,27 @@ def test_homogeneous_sphere_follows_a_of_t():
     np.testing.assert_allclose(sol.y[0], expected, rtol=1e-6)
 
 
+def test_background_terms_of_the_peculiar_motion():
+    """The comoving drift factor int dt/a^2 against scipy's adaptive quadrature in a (dt =
+    da / (a H)), over steps of 0.1 in ln a (the largest max_dlna) from z = 60 to 0; H(a)
+    against astropy; and the background term Omega_m H0^2 / (2 a^3) against Lambda - a''/a,
+    with a''/a from a centred difference of a(t) (the difference's own error is ~1e-7)."""
+    for z in (60.0, 10.0, 1.0, 0.1):
+        t = cosmo.time(z)
+        a = cosmo.scale_factor(t)
+        assert a == pytest.approx(1.0 / (1.0 + z), rel=1e-10)
+        assert cosmo.hubble_of_a(a) == pytest.approx(cosmo.hubble(z), rel=1e-12)
+        a1 = a * np.exp(0.1)
+        t1 = cosmo.time(1.0 / a1 - 1.0)
+        want = quad(lambda x: 1.0 / (x ** 3 * cosmo.hubble_of_a(x)), a, a1, epsabs=0,
+                    epsrel=1e-13)[0]
+        assert cosmo.drift_factor(t, t1) == pytest.approx(want, rel=1e-12)
+        dt = 1e-4 * t
+        addot = (cosmo.scale_factor(t + dt) - 2 * a + cosmo.scale_factor(t - dt)) / dt ** 2
+        assert cosmo.background_term(a) == pytest.approx(cosmo.lambda_term - addot / a,
+                                                          rel=1e-5)
+
+
 def test_growth_factor_matches_the_integral_solution():
     """colossus' D(z) against Heath (1977): D(a) proportional to H(a) int_0^a da'/(a' H(a'))^3,
     computed from astropy's H(z) (exact for matter + Lambda)."""

@@ -53,7 +53,8 @@ idealized:
 # the finest 4.0e10 (DM) + 8.1e9 (gas) at `standard` (effective 128^3), 5.0e9 + 1.0e9 at `high`
 # (effective 256^3). Gravity: the cosmological defaults (TreePM, 64^3 mesh, relative criterion).
 # The selection run refines the parent 2x within 0.6 and 4x within 0.5 of its radius (164,648
-# particles, the finest 4.8e10 Msun). Measured with seed 1 (2026-12-18, quiet machine, 2 threads):
+# particles, the finest 4.8e10 Msun). Measured with seed 1 (2026-12-18, quiet machine, 2 threads,
+# before the drift moved the Hubble flow exactly, at steps of 0.01 in ln a; not yet remeasured):
 # selection run 36.5 min wall; its halo nearest the target has M200 = 1.55e14 Msun (1006
 # particles within r200); candidate 0's DM-only zoom (48,371 particles, 9.5 min) ends at
 # M200 = 1.64e14, r200 = 1108 kpc, no low-resolution particle within 5 r200, so it is chosen;
@@ -76,7 +77,7 @@ zoom:
     resources: {mem_mb: 4000, runtime: 240}
 
 # the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z).
-# Measured (2026-12-18, the zoom of the selection above): standard (78,091 particles) 7.1e7
+# Measured (2026-12-18, the zoom of the selection above, steps of 0.01 in ln a as above): standard (78,091 particles) 7.1e7
 # updates in 3,300 steps, 2,376 s of CPU, 710 MB (Standard, PM05 cleaned: 76 min wall each on 1
 # thread, side by side on a loaded machine); M200 at z = 0: 1.68e14 Msun (+12% of the target;
 # the DM-only check's 1.64e14 is 2.7% lighter). high (509,171) not yet run: several hours
