@@ -196,3 +196,10 @@ def test_sweep_sigma(tmp_path):
     assert len(panels) == 5
     assert all(any(len(ln.get_xdata()) == n for ln in ax.get_lines()) for ax in panels)
     assert overlapping(fig) == []  # minor log tick labels of sigma collided
+    # no gas inside 0.1 r200 (a ci halo): the panel says so instead of failing on a log axis
+    table.loc[table["setup"] == "cluster", "central_B_gauss"] = np.nan
+    table.to_csv(path, index=False)
+    fig = sweep_sigma.plot(path, tmp_path / "sweep_sigma.pdf")
+    panels = [ax for ax in fig.get_axes() if ax.get_visible()]
+    assert [bool(ax.texts) for ax in panels] == [False] * 4 + [True]
+    assert "no gas" in panels[-1].texts[0].get_text()

@@ -4,8 +4,11 @@ t_end: mean divergence error and magnetic energy; cluster at z = 0: mean diverge
 eps_mag inside r200, central |B|), the paper's choice sigma = 1 dashed. Each row is a subfigure
 as wide as the figure, so rows with fewer quantities leave no empty panel. The sweep goes beyond
 the paper, so its divergence error is ours (h Monaghan's, support 2h, as in the Phantom / Tricco
-& Price literature; the paper's convention would read 0.30 higher)."""
+& Price literature; the paper's convention would read 0.30 higher). A quantity with no finite
+value (no gas within 0.1 r200 of a poorly resolved ci halo) leaves its panel empty, with the
+reason written in it."""
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 
 from . import log_ticks, save
@@ -20,6 +23,7 @@ PANELS = {  # setup: [(column, label, log y)]
                 ("central_B_gauss", r"$|B|(<0.1\,r_{200})$ [G]", True)],
 }
 TITLES = {"orszag_tang": "Orszag-Tang vortex, Cleaned", "cluster": "Cluster at z = 0, Cleaned"}
+EMPTY = {"central_B_gauss": "no gas within 0.1 $r_{200}$\nat this resolution"}
 
 
 def plot(table, out):
@@ -38,7 +42,11 @@ def plot(table, out):
             ax.axvline(1.0, color="0.4", ls="--", lw=0.8, label=r"$\sigma = 1$ (paper)")
             ax.set_xscale("log")
             log_ticks(ax.xaxis)  # 0.2, 0.5, 1, 2, 5
-            if log:
+            shown = d[key].to_numpy(float)
+            if not (np.isfinite(shown) & ((shown > 0) | (not log))).any():  # say why it is empty
+                ax.text(0.5, 0.5, EMPTY.get(key, "no finite value"), transform=ax.transAxes,
+                        ha="center", va="center", fontsize=8)
+            elif log:
                 ax.set_yscale("log")
             ax.set_xlabel(r"cleaning parameter $\sigma$")
             ax.set_ylabel(label)
