@@ -49,18 +49,21 @@ idealized:
 
 # the zoom ICs (workflow/rules/ics.smk): a small parent, refined 2x within 0.6 of its radius for
 # the selection, and one refinement level, enough to run the chain selection -> run -> candidates
-# -> zoom -> check in a few minutes, with the default steps (ci's 5x longer steps in ln a
-# expanded a uniform sphere 1.6% too little by z = 0: tests/test_cosmological.py). The mask is
-# the parent cells of the particles within 8 r200 (the paper's outer radius), undilated: ci's
-# parent cells are 2.9 Mpc, and a cell's dilation of the 3 r200 region made 257 cells (114
-# here), so the high runs took 8.5 min instead of about 4.
-# Measured with the default steps (2026-12-18): candidate 0's DM-only zoom M200 = 1.91e13 (-4%;
-# 2.15e13 with the longer steps; 5 r200 undilated gave -22%, which the candidate check refused);
-# the six runs 1.97e13-1.98e13, the two high ones 18% lighter (not yet the same cluster). As in
-# the paper, `high` refines further only an inner region (3 r200 here; standard's [2, 2] adds no
-# level there). merge_radius stays 1 (no merging): 0.7 biased the force on the finest particles
-# by 1.1e-4 (above the 1e-4 bound), and at 0.9 (bias 1.4e-5) candidate 0's check ended at
-# +12.2%, outside the tolerance (benchmarks/GRAVITY.md)
+# -> zoom -> check in a few minutes, with the default steps (ci's own 5x longer ones, with the
+# former full-acceleration leapfrog, expanded a uniform sphere 1.6% too little by z = 0). The
+# mask is the parent cells of the particles within 8 r200 (the paper's outer radius),
+# undilated: ci's parent cells are 2.9 Mpc, and a cell's dilation of the 3 r200 region made 257
+# cells (114 here), so the high runs took 8.5 min instead of about 4.
+# Measured (2026-12-18, the drift moving the Hubble flow exactly, steps of 0.025 in ln a): the
+# parent's halo nearest the target M200 = 1.99e13 (199 particles); candidate 0's DM-only zoom
+# M200 = 2.13e13 (+6.7%; 1.91e13 before, at 0.01 with the full-acceleration leapfrog: the
+# 190-particle halo's M200 scatters by 10-20% under any small change, benchmarks/GRAVITY.md);
+# the standard runs 2.12e13-2.13e13, the two high ones 1.59e13-1.60e13 (25% lighter, centre
+# 0.18 r200 away: not yet the same cluster). As in the paper, `high` refines further only an
+# inner region (3 r200 here; standard's [2, 2] adds no level there). merge_radius stays 1 (no
+# merging): 0.7 biased the force on the finest particles by 1.1e-4 (above the 1e-4 bound), and
+# at 0.9 (bias 1.4e-5) candidate 0's check ended at +12.2%, outside the tolerance
+# (benchmarks/GRAVITY.md)
 zoom:
   ics: {box_mpc_h: 48.0, n_parent: 24, seed: 1, z_start: 60.0, target_m200_msun: 2.0e+13,
         refine_r200: [8, 3], factors: {standard: [2, 2], high: [2, 4]}, search_radius: 0.5,
@@ -79,8 +82,9 @@ zoom:
     resources: {mem_mb: 1000, runtime: 10}
 
 # the cluster runs (workflow/rules/cosmo.smk): every scheme of the paper on the ci zoom, with
-# the default steps (measured: a standard-resolution run of 8,918 particles, 141 s on one
-# thread of a loaded machine against 85 s with the 5x and 2x longer steps used until 2026-12-18)
+# the default steps (measured in the ci DAG, 2 jobs on 2 cores, 2026-12-18: a standard run
+# 90-94 s, a high one 250-253 s, the selection run 187 s, the check 66 s; before the exact
+# Hubble-flow drift 117-136, 302-317, 285 and 89 s)
 cosmo:
   z_outputs: 3.0
   n_outputs: 8
