@@ -25,9 +25,9 @@ box exceeds max(h_x, h_max(node)), so that every pair in it is Newtonian, and
 Otherwise the node is opened, and the particles of an opened leaf are summed directly. Targets
 walk in groups (those inside one node) that decide together where their bounding box allows and
 per target elsewhere, carrying a bit mask of the members still walking; accepted nodes and opened
-leaves are evaluated from lists, in loops over the targets that vectorise (dense masks) or one
-target at a time (sparse ones), with the same arithmetic either way: a target receives exactly
-the terms of its own walk in the same order, so the forces of an active subset equal those of a
+leaves are evaluated from lists, in vectorised loops over the targets of each entry's mask,
+compacted into contiguous lanes (so no masked lane is computed): a target receives exactly the
+terms of its own walk in the same order, so the forces of an active subset equal those of a
 full evaluation bit for bit. Potentials come with the accelerations (self-pair excluded, zero at
 infinity). ``refit`` keeps the topology but recomputes boxes and moments.
 
@@ -302,43 +302,80 @@ LIST_CAP = 1024   # interaction-list entries buffered per group before they are 
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, quad, split, inv2rs,
+def _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, quad, split, inv2rs,
               ax, ay, az, ap):
-    """The field of one node on the targets whose lane is on (called with constant flags; every
-    lane is computed and the others get +0, so that the loop vectorises)."""
-    for t in range(gn):
-        fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1, q2, q3, q4,
+    """The field of one node on the n compacted lanes (called with constant flags, so that the
+    loop vectorises)."""
+    for k in range(n):
+        fx, fy, fz, p = _node_field(cx[k] - x, cy[k] - y, cz[k] - z, m, q0, q1, q2, q3, q4,
                                     q5, tr, quad, split, inv2rs)
-        ax[t] += fx if on[t] else 0.0
-        ay[t] += fy if on[t] else 0.0
-        az[t] += fz if on[t] else 0.0
-        ap[t] += p if on[t] else 0.0
+        ax[k] += fx
+        ay[k] += fy
+        az[k] += fz
+        ap[k] += p
 
 
 @njit(cache=True, inline="always")
-def _lanes(msk, gn, on):
-    """on[t] = bit t of the mask; returns whether the lanes are dense enough (a quarter) to be
-    computed all in one vectorised loop rather than one by one (the same arithmetic either
-    way, so a target's result does not depend on the path)."""
+def _gather(msk, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch, cself,
+            cax, cay, caz, cap):
+    """Compact the lanes of the mask: their positions, softenings, particle indices and
+    running sums into the first n entries of the c-arrays (lane[k]: the target of entry k).
+    Returns n. The sums are carried, not restarted, so a target adds its terms in the same
+    order and association whatever the others in its group do."""
     n = 0
     for t in range(gn):
-        on[t] = (msk >> t) & 1 == 1
-        n += on[t]
-    return 4 * n >= gn
+        if (msk >> t) & 1:
+            lane[n] = t
+            cx[n] = tx[t]
+            cy[n] = ty[t]
+            cz[n] = tz[t]
+            ch[n] = th[t]
+            cself[n] = tself[t]
+            cax[n] = ax[t]
+            cay[n] = ay[t]
+            caz[n] = az[t]
+            cap[n] = ap[t]
+            n += 1
+    return n
+
+
+@njit(cache=True, inline="always")
+def _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap):
+    """Write the compacted running sums back to their lanes (the inverse of _gather)."""
+    for k in range(n):
+        t = lane[k]
+        ax[t] = cax[k]
+        ay[t] = cay[k]
+        az[t] = caz[k]
+        ap[t] = cap[k]
 
 
 @njit(cache=True, error_model="numpy")
-def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, node_mass, node_com, node_quad, quad, rs, on,
-                 ax, ay, az, ap):
-    """Add the field of the listed nodes to the targets in each entry's mask."""
+def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, th, tself, node_mass, node_com, node_quad,
+                 quad, rs, work, iwork, ax, ay, az, ap):
+    """Add the field of the listed nodes to the targets in each entry's mask.
+
+    The lanes of a mask are compacted (_gather) once for each run of entries sharing it, so the
+    loops over targets compute only the terms that are kept, in contiguous vectorised passes
+    (computing every lane of a mask and zeroing the masked ones cost 1.5x the kept node terms
+    and 3x the leaf terms on the laptop zoom: benchmarks/GRAVITY.md, "Compacted lanes")."""
     split = rs > 0.0
     inv2rs = 0.5 / rs if split else 0.0
+    cx, cy, cz, ch = work[0], work[1], work[2], work[3]
+    cax, cay, caz, cap = work[4], work[5], work[6], work[7]
+    lane, cself = iwork[0], iwork[1]
+    prev = 0
+    n = 0
     for e in range(ne):
         nd = nodes[e]
-        dense = _lanes(masks[e], gn, on)
-        cx = node_com[nd, 0]
-        cy = node_com[nd, 1]
-        cz = node_com[nd, 2]
+        if masks[e] != prev:
+            _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap)
+            prev = masks[e]
+            n = _gather(prev, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch,
+                        cself, cax, cay, caz, cap)
+        x = node_com[nd, 0]
+        y = node_com[nd, 1]
+        z = node_com[nd, 2]
         m = node_mass[nd]
         q0 = node_quad[nd, 0]
         q1 = node_quad[nd, 1]
@@ -347,43 +384,45 @@ def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, node_mass, node_com, node_qua
         q4 = node_quad[nd, 4]
         q5 = node_quad[nd, 5]
         tr = node_quad[nd, 6]
-        if not dense:
-            for t in range(gn):
-                if on[t]:
-                    fx, fy, fz, p = _node_field(tx[t] - cx, ty[t] - cy, tz[t] - cz, m, q0, q1,
-                                                q2, q3, q4, q5, tr, quad, split, inv2rs)
-                    ax[t] += fx
-                    ay[t] += fy
-                    az[t] += fz
-                    ap[t] += p
-        elif quad and split:  # constant flags in each loop, so that it vectorises
-            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, True, True,
-                      inv2rs, ax, ay, az, ap)
+        if quad and split:  # constant flags in each loop, so that it vectorises
+            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, True, True,
+                      inv2rs, cax, cay, caz, cap)
         elif quad:
-            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, True, False,
-                      inv2rs, ax, ay, az, ap)
+            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, True, False,
+                      inv2rs, cax, cay, caz, cap)
         elif split:
-            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, False, True,
-                      inv2rs, ax, ay, az, ap)
+            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, False, True,
+                      inv2rs, cax, cay, caz, cap)
         else:
-            _add_node(gn, on, tx, ty, tz, cx, cy, cz, m, q0, q1, q2, q3, q4, q5, tr, False, False,
-                      inv2rs, ax, ay, az, ap)
+            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, False, False,
+                      inv2rs, cax, cay, caz, cap)
+    _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap)
 
 
 @njit(cache=True, error_model="numpy")
-def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, start, end, rs, on,
-                  ax, ay, az, ap, soft):
+def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, start, end, rs,
+                  work, iwork, soft, ax, ay, az, ap):
     """Add the softened pair forces of the particles of the listed leaves (self excluded), the
-    short-range part of them if rs > 0.
+    short-range part of them if rs > 0, to the targets in each entry's mask (compacted as in
+    _flush_nodes).
 
-    A vectorised pass over all targets adds the Newtonian pairs of the lanes that are on and
-    flags those inside the softening (or at r = 0, which includes the target itself); a scalar
-    pass adds their spline terms."""
+    A vectorised pass over the lanes adds the Newtonian pairs and flags those inside the
+    softening (or at r = 0, which includes the target itself); a scalar pass adds their spline
+    terms."""
     split = rs > 0.0
     inv2rs = 0.5 / rs if split else 0.0
+    cx, cy, cz, ch = work[0], work[1], work[2], work[3]
+    cax, cay, caz, cap = work[4], work[5], work[6], work[7]
+    lane, cself = iwork[0], iwork[1]
+    prev = 0
+    n = 0
     for e in range(ne):
         nd = nodes[e]
-        _lanes(masks[e], gn, on)
+        if masks[e] != prev:
+            _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap)
+            prev = masks[e]
+            n = _gather(prev, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch,
+                        cself, cax, cay, caz, cap)
         for j in range(start[nd], end[nd]):
             xj = pos[j, 0]
             yj = pos[j, 1]
@@ -391,13 +430,13 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
             mj = mass[j]
             hj = hs[j]
             nsoft = 0
-            for t in range(gn):
-                dx = tx[t] - xj
-                dy = ty[t] - yj
-                dz = tz[t] - zj
+            for k in range(n):
+                dx = cx[k] - xj
+                dy = cy[k] - yj
+                dz = cz[k] - zj
                 r2 = dx * dx + dy * dy + dz * dz
-                h = max(th[t], hj)
-                newton = on[t] & (r2 >= h * h) & (r2 > 0.0)
+                h = max(ch[k], hj)
+                newton = (r2 >= h * h) & (r2 > 0.0)
                 rinv = 1.0 / np.sqrt(r2) if newton else 0.0
                 fac = rinv * rinv * rinv  # as in spline_pair and _short_pair
                 pot = rinv
@@ -405,29 +444,30 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
                     f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
                     fac = f1 * fac
                     pot = f0 * pot
-                ax[t] -= mj * fac * dx
-                ay[t] -= mj * fac * dy
-                az[t] -= mj * fac * dz
-                ap[t] -= mj * pot
-                soft[t] = on[t] & (not newton)
-                nsoft += soft[t]
+                cax[k] -= mj * fac * dx
+                cay[k] -= mj * fac * dy
+                caz[k] -= mj * fac * dz
+                cap[k] -= mj * pot
+                soft[k] = not newton
+                nsoft += soft[k]
             if nsoft == 0:
                 continue
-            for t in range(gn):
-                if soft[t] and j != tself[t]:
-                    dx = tx[t] - xj
-                    dy = ty[t] - yj
-                    dz = tz[t] - zj
+            for k in range(n):
+                if soft[k] and j != cself[k]:
+                    dx = cx[k] - xj
+                    dy = cy[k] - yj
+                    dz = cz[k] - zj
                     r2 = dx * dx + dy * dy + dz * dz
-                    h = max(th[t], hj)
+                    h = max(ch[k], hj)
                     if split:
                         fac, pot = _short_pair(r2, h, rs, inv2rs)
                     else:
                         fac, pot = spline_pair(r2, h)
-                    ax[t] -= mj * fac * dx
-                    ay[t] -= mj * fac * dy
-                    az[t] -= mj * fac * dz
-                    ap[t] -= mj * pot
+                    cax[k] -= mj * fac * dx
+                    cay[k] -= mj * fac * dy
+                    caz[k] -= mj * fac * dz
+                    cap[k] -= mj * pot
+    _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -471,7 +511,8 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
         pz = np.zeros(gn)
         pp = np.zeros(gn)
         soft = np.empty(gn, np.bool_)
-        on = np.empty(gn, np.bool_)
+        work = np.empty((8, gn))  # the compacted lanes (_gather)
+        iwork = np.empty((2, gn), np.int64)
         okv = np.empty(gn, np.bool_)
         blo = np.empty(3)
         bhi = np.empty(3)
@@ -595,8 +636,8 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 mmasks[nm] = acc_msk
                 nm += 1
                 if nm == LIST_CAP:
-                    _flush_nodes(mnodes, mmasks, nm, gn, tx, ty, tz, node_mass, node_com,
-                                 node_quad, quad, rs, on, mx, my, mz, mp)
+                    _flush_nodes(mnodes, mmasks, nm, gn, tx, ty, tz, th, tself, node_mass,
+                                 node_com, node_quad, quad, rs, work, iwork, mx, my, mz, mp)
                     nm = 0
             if rest == 0:
                 continue
@@ -613,12 +654,12 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 nl += 1
                 if nl == LIST_CAP:
                     _flush_leaves(lnodes, lmasks, nl, gn, tx, ty, tz, th, tself, pos, mass,
-                                  hs, start, end, rs, on, px, py, pz, pp, soft)
+                                  hs, start, end, rs, work, iwork, soft, px, py, pz, pp)
                     nl = 0
-        _flush_nodes(mnodes, mmasks, nm, gn, tx, ty, tz, node_mass, node_com, node_quad, quad,
-                     rs, on, mx, my, mz, mp)
+        _flush_nodes(mnodes, mmasks, nm, gn, tx, ty, tz, th, tself, node_mass, node_com,
+                     node_quad, quad, rs, work, iwork, mx, my, mz, mp)
         _flush_leaves(lnodes, lmasks, nl, gn, tx, ty, tz, th, tself, pos, mass, hs, start, end,
-                      rs, on, px, py, pz, pp, soft)
+                      rs, work, iwork, soft, px, py, pz, pp)
         for t in range(gn):
             acc[a0 + t, 0] = G * (mx[t] + px[t])
             acc[a0 + t, 1] = G * (my[t] + py[t])
