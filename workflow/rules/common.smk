@@ -237,6 +237,13 @@ def cosmo_entry(wc):
             "emission": cosmo["emission"]}
 
 
+def longest_first(wc):
+    """Job priority of the zoom ICs and cluster runs: `high` before `standard` (longest
+    processing time first). A high run costs about 3x a standard one (ci: 250 s against 90 s);
+    started after the standard runs, the last one ran alone for the ci DAG's final 112 s."""
+    return 1 if wc.resolution == "high" else 0
+
+
 def cluster_figure_inputs(name):
     """The named inputs of a cluster figure: the tables of its configured schemes' runs."""
     return {arg: (lambda wc, r=res, sc=schemes, t=table: [

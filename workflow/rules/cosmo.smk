@@ -39,6 +39,7 @@ rule run_cosmo:
     benchmark:
         f"{COSMO_RUN}/benchmark.tsv"
     threads: lambda wc: cosmo_entry(wc)["threads"]
+    priority: longest_first
     resources:
         mem_mb=lambda wc: cosmo_entry(wc)["resources"]["mem_mb"],
         runtime=lambda wc: cosmo_entry(wc)["resources"]["runtime"],

@@ -176,6 +176,7 @@ rule zoom_ics:
     log:
         f"{ICS}/{{resolution}}/ics.log",
     threads: lambda wc: zoom_entry(wc)["job"]["threads"]
+    priority: longest_first
     resources:
         mem_mb=lambda wc: zoom_entry(wc)["job"]["resources"]["mem_mb"],
         runtime=lambda wc: zoom_entry(wc)["job"]["resources"]["runtime"],
