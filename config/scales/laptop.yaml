@@ -59,34 +59,34 @@ idealized:
 # particles within r200); candidate 0's DM-only zoom (48,371 particles, 9.5 min) ends at
 # M200 = 1.64e14, r200 = 1108 kpc, no low-resolution particle within 5 r200, so it is chosen;
 # the standard zoom has 30,720 gas particles (78,091 in all), the high one 245,760 (509,171).
-# Remeasured with the exact Hubble-flow drift and steps of 0.025 (2026-12-18, evening): the
-# selection run 20.2 min (88.3e6 updates); its halo nearest the target M200 = 1.63e14 (1066
-# particles); candidate 0's check (24.4e6 updates, 5.3 min on 2 threads) ends at
-# M200 = 1.69e14 (+12.7%), which the 10% of issue 15 refuses, and the next candidates have 9.4e13
-# and 9.2e13 in the selection run. The integrator is not the cause: on the same zoom ICs the
-# former integrator at 0.01 gives 1.688e14, this one at 0.01 1.662e14; the zoom ICs differ
-# because the selection run does (1.55e14 before, 1.63e14 now). m200_tolerance is 0.15
-# here until a seed with a halo nearer 1.5e14 is found (issue 15), so that the default DAG
-# runs through: the scorecard still scores M200 against the paper's 1.51e14.
+# Remeasured with the exact Hubble-flow drift and steps of 0.025 (2026-12-18, evening): seed 1's
+# candidate 0 ended its check at M200 = 1.69e14 (+12.7%, outside the 10% of issue 15) and its
+# next candidates had 9.4e13 and 9.2e13. Hence seed 6 (2026-12-19), picked by a prefilter of
+# unrefined 32^3 parents of seeds 2-7, in which seed 6 alone had five halos of 1.1e14-2.0e14:
+# its selection run (9.64e7 updates, 47 min on this session's AMD EPYC, which runs this code
+# about 2.4x slower than the Intel machine of the figures above) has candidates of 1.40e14
+# (2924 particles within r200), 1.11e14 and 1.08e14; candidate 0's DM-only check (56,820
+# particles, 3.13e7 updates, 16 min) ends at M200 = 1.43e14 (-4.6%), r200 = 1059 kpc, no
+# low-resolution particle within 5 r200. Its standard zoom has 38,784 gas particles.
 zoom:
-  ics: {box_mpc_h: 100.0, n_parent: 32, seed: 1, z_start: 60.0, target_m200_msun: 1.5e+14,
+  ics: {box_mpc_h: 100.0, n_parent: 32, seed: 6, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11,
         select_factors: [2, 4], select_radii: [0.6, 0.5],
-        candidates: 3, m200_tolerance: 0.15, clean_r200: 3.0,
+        candidates: 3, m200_tolerance: 0.1, clean_r200: 3.0,
         mask_dilation: 1, merge_radius: 1.0}
   job: {threads: 2, resources: {mem_mb: 4000, runtime: 20}}
   parent:
     params: {}
     threads: 2
-    resources: {mem_mb: 2000, runtime: 30}
+    resources: {mem_mb: 2000, runtime: 120}
   check:
     params: {}
     threads: 2
     resources: {mem_mb: 4000, runtime: 240}
 
 # the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z).
-# Measured (2026-12-18, the zoom of the selection above, steps of 0.01 in ln a as above):
+# Measured (2026-12-18, the zoom of seed 1's selection, steps of 0.01 in ln a as above):
 # standard (78,091 particles) 7.1e7 updates in 3,300 steps, 2,376 s of CPU, 710 MB (Standard,
 # PM05 cleaned: 76 min wall each on 1 thread, side by side on a loaded machine); M200 at z = 0:
 # 1.68e14 Msun (+12% of the target; the DM-only check's 1.64e14 is 2.7% lighter). high
