@@ -358,7 +358,8 @@ def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, th, tself, node_mass, node_co
     The lanes of a mask are compacted (_gather) once for each run of entries sharing it, so the
     loops over targets compute only the terms that are kept, in contiguous vectorised passes
     (computing every lane of a mask and zeroing the masked ones cost 1.5x the kept node terms
-    and 3x the leaf terms on the laptop zoom: benchmarks/GRAVITY.md, "Compacted lanes")."""
+    and 3x the leaf terms on the laptop zoom: benchmarks/GRAVITY.md, "Where a cosmological
+    run's time goes"; the gain, "Compacted lanes")."""
     split = rs > 0.0
     inv2rs = 0.5 / rs if split else 0.0
     cx, cy, cz, ch = work[0], work[1], work[2], work[3]
