@@ -59,7 +59,10 @@ idealized:
 # M200 = 2.13e13 (+6.7%; 1.91e13 before, at 0.01 with the full-acceleration leapfrog: the
 # 190-particle halo's M200 scatters by 10-20% under any small change, benchmarks/GRAVITY.md);
 # the standard runs 2.12e13-2.13e13, the two high ones 1.59e13-1.60e13 (25% lighter, centre
-# 0.18 r200 away: not yet the same cluster). As in the paper, `high` refines further only an
+# 0.18 r200 away). The cause is a major merger at z = 0 (benchmarks/ICS.md): the standard halo
+# doubles its M200 between z = 0.19 and 0, when the high one is 38% the heavier; at z = 0 the
+# standard holds 2-3 cores of 2-4e12 Msun. M(<2 Mpc) agrees to 1.6-6%, so the 5% of issue 15 is
+# no test at this scale. As in the paper, `high` refines further only an
 # inner region (3 r200 here; standard's [2, 2] adds no level there). merge_radius stays 1 (no
 # merging): 0.7 biased the force on the finest particles by 1.1e-4 (above the 1e-4 bound), and
 # at 0.9 (bias 1.4e-5) candidate 0's check ended at +12.2%, outside the tolerance

@@ -16,7 +16,8 @@ scale these cells were 80% of the particles and most of the updates.
 The noise hierarchy is dyadic (``dyadic``): a factor of 8 after 2 is reached through a level of
 4 on the same mask, which carries no particles. So every resolution of a zoom, and the
 selection run, draws the same noise on the levels they share: the `high` zoom is the `standard`
-one plus smaller-scale modes, the same halo.
+one plus smaller-scale modes, except in the splice's taper (1/4 to 3/4 of the standard's finest
+Nyquist wavenumber, solver/ics/grf.py), where they are partly re-drawn (benchmarks/ICS.md).
 """
 import numpy as np
 from scipy import ndimage
