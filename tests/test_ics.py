@@ -55,24 +55,20 @@ def test_power_spectrum_and_sigma8_of_the_parent_field():
 
 def test_power_spectrum_of_refined_levels():
     """Three levels over the whole box (32^3, 2x, 4x): the finest level's realised power against
-    P(k) in shells of the 2x level's Nyquist wavenumber k_N. In the splices' tapers (1/4 to 3/4
-    of each coarser k_N) the coarse band and the finer level's own noise, only partly coherent,
-    add to W^2 + (1 - W)^2 + 2 W (1 - W) c < 1: measured 3.5% low (benchmarks/ICS.md; with
-    independent noises per level, 34% low); elsewhere the power is P(k). The shells' estimates
-    scatter by 1% between seeds (P(k) weights their low-k ends): the bounds are 3 of those about
-    the expectation, 1 +- 0.03 beyond the tapers and 0.97 +- 0.035 in them (the 0.5% more
-    allowing for the deficit's own spread, 3.1-3.5% over 4 seeds)."""
+    P(k) in shells of the 2x level's Nyquist wavenumber k_N, across the splices' tapers (1/4 to
+    3/4 of each coarser k_N), where a coarse band and the finer level's own noise, partly
+    coherent, add (grf's weights V_l). With GRAFIC2's weights 1 - W it was 3.4% low there
+    (benchmarks/ICS.md), with independent noises per level 31% low. The shells' estimates scatter
+    by 1% between seeds (P(k) weights their low-k ends): the bounds are 3 of those."""
     box, n0 = 100.0, 32
     grids = [zoom.parent_grid(n0), Grid(1, 2, (0,) * 3, (2 * n0,) * 3),
              Grid(2, 4, (0,) * 3, (4 * n0,) * 3)]
     k_n = np.pi * 2 * n0 / box
     k, power = _modes(realise(0, box, n0, grids, COSMO, Z).fields[2][0], box)
     pk = power_spectrum(COSMO, Z)(k)
-    for (lo, hi), (low, high) in {(0.25, 0.75): (0.935, 1.005), (0.75, 1.0): (0.97, 1.03),
-                                  (1.0, 1.5): (0.97, 1.03)}.items():
+    for lo, hi in ((0.25, 0.75), (0.75, 1.0), (1.0, 1.5)):
         sel = (k >= lo * k_n) & (k < hi * k_n)
-        ratio = power[sel].sum() / pk[sel].sum()
-        assert low < ratio < high, ((lo, hi), ratio)
+        assert power[sel].sum() / pk[sel].sum() == pytest.approx(1.0, abs=0.03), (lo, hi)
 
 
 def test_fine_noise_averages_to_the_coarse_noise():
@@ -115,8 +111,8 @@ def test_zoom_matches_a_full_resolution_realisation_of_the_same_noise(factors):
 def test_coarse_averaged_fine_field_equals_the_coarse_field_on_shared_modes():
     """Level 1 over the whole (periodic) box: its density, averaged over each parent cell, has
     the parent's Fourier modes below a quarter of the parent's Nyquist wavenumber (where the
-    fine level takes them from the parent); the residual is the cubic interpolation's and the
-    cell average's error at k <= k_N/4, measured 0.4%."""
+    fine level takes them from the parent); the residual is the cell average's window at
+    k <= k_N/4 (cos(k dx / 4) per axis, up to 2% at the shell's edge), measured 1.3%."""
     box, n0, r = 100.0, 32, 2
     real = realise(9, box, n0, [zoom.parent_grid(n0), Grid(1, r, (0, 0, 0), (n0 * r,) * 3)],
                    COSMO, Z)

@@ -54,12 +54,12 @@ idealized:
 # mask is the parent cells of the particles within 8 r200 (the paper's outer radius),
 # undilated: ci's parent cells are 2.9 Mpc, and a cell's dilation of the 3 r200 region made 257
 # cells (114 here), so the high runs took 8.5 min instead of about 4.
-# Measured (2026-12-18, the drift moving the Hubble flow exactly, steps of 0.025 in ln a): the
-# parent's halo nearest the target M200 = 1.99e13 (199 particles); candidate 0's DM-only zoom
-# M200 = 2.13e13 (+6.7%; 1.91e13 before, at 0.01 with the full-acceleration leapfrog: the
-# 190-particle halo's M200 scatters by 10-20% under any small change, benchmarks/GRAVITY.md);
-# the standard runs 2.12e13-2.13e13, the two high ones 1.59e13-1.60e13 (25% lighter, centre
-# 0.18 r200 away). The cause is a major merger at z = 0 (benchmarks/ICS.md): the standard halo
+# Measured (2026-12-20, the splice's power-keeping weights, solver/ics/grf.py): the parent's
+# halo nearest the target M200 = 2.01e13 (201 particles); candidate 0's DM-only zoom M200 =
+# 2.09e13 (+4.7%; the 200-particle halo's M200 scatters by 10-20% under any small change,
+# benchmarks/GRAVITY.md); the high zoom run DM only 1.58e13 (-25%, centre 0.47 r200 away,
+# M(<2 Mpc) -1.6%). Before those weights (2026-12-18): 1.99e13, 2.13e13; the standard runs
+# 2.12e13-2.13e13, the two high ones 1.59e13-1.60e13 (25% lighter, centre 0.18 r200 away). The cause is a major merger at z = 0 (benchmarks/ICS.md): the standard halo
 # doubles its M200 between z = 0.19 and 0, when the high one is 38% the heavier; at z = 0 the
 # standard holds 2-3 cores of 2-4e12 Msun. M(<2 Mpc) agrees to 1.6-6%, so the 5% of issue 15 is
 # no test at this scale. As in the paper, `high` refines further only an

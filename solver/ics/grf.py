@@ -19,19 +19,29 @@ noise is again unit white noise, and any cell's value is independent of the regi
 full-box realisation at the finest spacing is made of the same noise. (Hand-made because numpy's
 generators cannot give a cell's value from its index without drawing the whole grid.)
 
-The field at level l is spliced in Fourier bands (Bertschinger's scheme with a smooth filter):
-level m contributes the band [W_m, W_{m+1}) of its own noise, where W_l(k) is a cosine taper
-from 1 to 0 between 1/4 and 3/4 of level l-1's Nyquist wavenumber (centred on half of it;
-W_0 = 0), and the finest level everything above W_l. Bands of coarser levels are interpolated
-to the fine cell centres with cubic splines (scipy.ndimage). Each region's FFT treats it as
-periodic; the wrap-around errors stay in its margin of (at least) 8 parent cells, where no
-particles of the level are placed (solver/ics/zoom.py).
+The field at level L is spliced in Fourier space (Bertschinger's scheme, with weights that keep
+the power exact). In units of sqrt(P), level l's field is F_l = W_l F_{l-1} + V_l w_l (F_0 = w_0),
+so level m's noise enters level L's field with the weight
+
+    a_{L,m}(k) = V_m prod_{j=m+1..L} W_j,                                   (V_0 = 1)
+
+W_l(k) a cosine taper from 1 to 0 between 1/4 and 3/4 of level l-1's Nyquist wavenumber k_N:
+below the taper a level holds its parent's modes unchanged, above it its own noise's. The fine
+noise is the coarse one plus block-mean-free noise, so at the same k the two correlate by
+c_l(k) = prod_i sin(r t_i) / (r sin t_i) (t_i = k_i dx_l / 2, r the ratio), and the parent's
+field F_{l-1} with w_l by C_l = sum_m a_{l-1,m} prod_{j=m+1..l} c_j. A fine weight of 1 - W_l
+(GRAFIC2's, used here before) then leaves W^2 + (1 - W)^2 + 2 W (1 - W) C < 1 of the power in
+the taper (3.4% low, benchmarks/ICS.md); V_l = -W_l C_l + sqrt(1 - W_l^2 (1 - C_l^2)) makes
+E|F_l|^2 = 1 at every k, with the parent's share W_l, and so its modes, kept. The coarse bands
+are evaluated at the fine cell centres exactly, as the trigonometric polynomials their FFTs
+define (``_sample``; cubic splines lost another 0.7%). Each region's FFT treats it as periodic;
+the wrap-around errors stay in its margin of (at least) 8 parent cells, where no particles of
+the level are placed (solver/ics/zoom.py).
 """
 from dataclasses import dataclass
 
 import numba
 import numpy as np
-from scipy import ndimage
 
 from ..cosmology import Cosmology
 
@@ -125,20 +135,51 @@ def _wavenumbers(shape, dx):
                        sparse=True)
 
 
-def band_fields(noise, dx, pk, lo_filter=None, hi_filter=None):
+def band_fields(noise, dx, pk, weight=None):
     """delta and the displacement (psi_x, psi_y, psi_z) of white ``noise`` on a grid of spacing
-    dx (Mpc/h), keeping the modes weighted by hi_filter(k) - lo_filter(k) (None: 1 and 0)."""
+    dx (Mpc/h), its modes weighted by weight(kx, ky, kz) (None: 1)."""
     kx, ky, kz = _wavenumbers(noise.shape, dx)
     k = np.sqrt(kx ** 2 + ky ** 2 + kz ** 2)
-    hi = 1.0 if hi_filter is None else hi_filter(k)
-    lo = 0.0 if lo_filter is None else lo_filter(k)
-    weight = np.sqrt(pk(k) / dx ** 3) * (hi - lo)
-    dk = np.fft.fftn(noise) * weight
+    w = 1.0 if weight is None else weight(kx, ky, kz)
+    dk = np.fft.fftn(noise) * (np.sqrt(pk(k) / dx ** 3) * w)
     k2 = np.where(k > 0, k ** 2, 1.0)
     fields = [np.fft.ifftn(dk).real]
     for ki in (kx, ky, kz):
         fields.append(np.fft.ifftn(1j * ki / k2 * dk).real)
     return np.stack(fields)
+
+
+def coherence(kx, ky, kz, dx, r):
+    """c(k) = prod_i sin(r t_i) / (r sin t_i), t_i = k_i dx / 2: the correlation at wavevector k
+    of a level's unit white noise (cells dx) with its parent's (cells r dx), each parent value
+    being its block's mean times r^{3/2} (level_noise)."""
+    out = 1.0
+    for ki in (kx, ky, kz):
+        t = 0.5 * ki * dx
+        s = np.sin(t)
+        small = np.abs(s) < 1e-12
+        out = out * np.where(small, 1.0, np.sin(r * t) / (r * np.where(small, 1.0, s)))
+    return out
+
+
+def splice_weights(grids, box, n0, level, k):
+    """a_{level,m}(k) for m = 0 .. level (module docstring) at the wavevectors k = (kx, ky, kz)."""
+    kx, ky, kz = k
+    kk = np.sqrt(kx ** 2 + ky ** 2 + kz ** 2)
+    a = [1.0]
+    for l in range(1, level + 1):
+        g, parent = grids[l], grids[l - 1]
+        w = taper(kk, np.pi / parent.dx(box, n0))
+        c = coherence(kx, ky, kz, g.dx(box, n0), g.factor // parent.factor)
+        chain, corr = c, 0.0  # chain: prod_{j=m+1..l} c_j, for m = l-1 down to 0
+        for m in range(l - 1, -1, -1):
+            corr = corr + a[m] * chain
+            if m:
+                chain = chain * coherence(kx, ky, kz, grids[m].dx(box, n0),
+                                          grids[m].factor // grids[m - 1].factor)
+        v = -w * corr + np.sqrt(np.maximum(1.0 - w ** 2 * (1.0 - corr ** 2), 0.0))
+        a = [am * w for am in a] + [v]
+    return a
 
 
 @dataclass
@@ -154,40 +195,39 @@ class Realisation:
         return self.grids[level].dx(self.box, self.n0)
 
 
-def _filters(grids, box, n0):
-    """W_l for l = 0 .. L+1 (W_0 = None meaning 0, W_{L+1} = None meaning 1)."""
-    out = [None]
-    for g in grids[1:]:
-        k_nyq = np.pi / grids[g.level - 1].dx(box, n0)
-        out.append(lambda k, kn=k_nyq: taper(k, kn))
-    return out + [None]
+def _dft_matrix(n, x):
+    """E[j, m] = exp(2 pi i k_m x_j / n) / n, k_m the FFT's integer frequencies of n points: the
+    inverse DFT of a periodic n-point grid evaluated at x (in cells from its first centre)."""
+    k = np.fft.fftfreq(n) * n
+    return np.exp(2j * np.pi * np.outer(x, k) / n) / n
 
 
-def _sample(field, grid_from, grid_to, n0, periodic):
-    """A level's band (on grid_from) at the cell centres of grid_to: cubic splines."""
+def _sample(field, grid_from, grid_to):
+    """A level's band (on grid_from) at the cell centres of grid_to: the trigonometric
+    polynomial of its FFT, summed axis by axis (exact: the band has no power at the Nyquist
+    wavenumber; memory: one grid_to slab times grid_from's cross-section)."""
     ratio = grid_to.factor / grid_from.factor
-    axes = [(np.arange(lo, lo + n) + 0.5) / ratio - 0.5 - lo_f
-            for lo, n, lo_f in zip(grid_to.lo, grid_to.shape, grid_from.lo)]
-    coords = np.stack(np.meshgrid(*axes, indexing="ij"))
-    mode = "grid-wrap" if periodic else "nearest"
-    return np.stack([ndimage.map_coordinates(f, coords, order=3, mode=mode) for f in field])
+    mats = [_dft_matrix(n, (np.arange(lo, lo + m) + 0.5) / ratio - 0.5 - lo_f)
+            for n, lo, m, lo_f in zip(grid_from.shape, grid_to.lo, grid_to.shape, grid_from.lo)]
+    out = []
+    for f in field:
+        c = np.tensordot(mats[0], np.fft.fftn(f), (1, 0))  # (x, j, k)
+        c = np.tensordot(c, mats[1], (1, 1))  # (x, k, y)
+        out.append(np.tensordot(c, mats[2], (1, 1)).real)  # (x, y, z)
+    return np.stack(out)
 
 
 def realise(seed, box, n0, grids, cosmo=None, z=60.0):
     """The spliced linear fields on every level (see the module docstring): box in Mpc/h."""
     cosmo = cosmo or Cosmology()
     pk = power_spectrum(cosmo, z)
-    filt = _filters(grids, box, n0)
-    bands, fields = [], []
+    noises, fields = [], []
     for g in grids:
-        noise = level_noise(seed, n0, grids, g.level)
-        dx = g.dx(box, n0)
-        own = band_fields(noise, dx, pk, lo_filter=filt[g.level])  # everything above W_l
-        total = own.copy()
-        for m, band in enumerate(bands):
-            total += _sample(band, grids[m], g, n0, periodic=(m == 0))
+        noises.append(level_noise(seed, n0, grids, g.level))
+        total = 0.0
+        for m in range(g.level + 1):
+            band = band_fields(noises[m], grids[m].dx(box, n0), pk,
+                               lambda *k, m=m: splice_weights(grids, box, n0, g.level, k)[m])
+            total = total + (band if m == g.level else _sample(band, grids[m], g))
         fields.append(total)
-        if g.level + 1 < len(grids):
-            bands.append(band_fields(noise, dx, pk, lo_filter=filt[g.level],
-                                     hi_filter=filt[g.level + 1]))
     return Realisation(box, n0, list(grids), fields)
