@@ -8,7 +8,7 @@ from scipy.spatial import cKDTree
 from solver.cosmology import Cosmology
 from solver.ics import build, cluster, grafic, zoom
 from solver.gravity import direct_summation
-from solver.ics.grf import Grid, level_noise, power_spectrum, realise
+from solver.ics.grf import Grid, coherence, level_noise, power_spectrum, realise
 from solver.units import COSMO as UNITS
 
 COSMO = Cosmology()
@@ -69,6 +69,22 @@ def test_power_spectrum_of_refined_levels():
     for lo, hi in ((0.25, 0.75), (0.75, 1.0), (1.0, 1.5)):
         sel = (k >= lo * k_n) & (k < hi * k_n)
         assert power[sel].sum() / pk[sel].sum() == pytest.approx(1.0, abs=0.03), (lo, hi)
+
+
+def test_noise_coherence_is_the_block_window():
+    """grf.coherence, on which the splice's weights rest: a level's noise is its parent's,
+    spread over each block (times r^{-3/2}), plus block-mean-free noise independent of it, so its
+    correlation with the parent's at a wavevector k of the parent's grid is the DFT of the
+    spread parent noise over the parent's: the block window D(k) / r^3, mode by mode."""
+    n0, r = 16, 2
+    coarse = level_noise(4, n0, [zoom.parent_grid(n0)], 0)
+    spread = np.kron(coarse, np.ones((r, r, r))) / r ** 1.5
+    m = np.rint(np.fft.fftfreq(n0) * n0).astype(int)
+    fine_k = np.fft.fftn(spread)[np.ix_(*(m % (n0 * r),) * 3)]
+    k = np.meshgrid(*(2 * np.pi * m / (n0 * r),) * 3, indexing="ij", sparse=True)  # 1/fine cell
+    centre = np.exp(0.5j * (r - 1) * sum(k))  # the FFT's cell corners to the block centres
+    ratio = fine_k * centre / (np.fft.fftn(coarse) * r ** 1.5)
+    np.testing.assert_allclose(ratio, coherence(*k, 1.0, r) * np.ones(ratio.shape), atol=1e-9)
 
 
 def test_fine_noise_averages_to_the_coarse_noise():
