@@ -68,6 +68,12 @@ idealized:
 # (2924 particles within r200), 1.11e14 and 1.08e14; candidate 0's DM-only check (56,820
 # particles, 3.13e7 updates, 16 min) ends at M200 = 1.43e14 (-4.6%), r200 = 1059 kpc, no
 # low-resolution particle within 5 r200. Its standard zoom has 38,784 gas particles.
+# Remeasured after the splice's power-keeping weights (2026-12-20, solver/ics/grf.py; an AMD
+# EPYC on which the selection run took 31 min): candidates of 1.42e14 (2969 particles within
+# r200), 1.17e14 and 1.12e14; candidate 0's check (56,960 particles, 9.3 min wall, 964 s CPU)
+# ends at M200 = 1.36e14 (-9.4%, inside the 10% but near its edge), r200 = 1041 kpc, centre
+# within 50 kpc of before, no low-resolution particle within 5 r200; the standard zoom has
+# 38,912 gas particles (95,872 in all); the ICs stage took 40.5 min.
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 6, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
