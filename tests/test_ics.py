@@ -58,7 +58,7 @@ def test_power_spectrum_of_refined_levels():
     P(k) in shells of the 2x level's Nyquist wavenumber k_N, across the splices' tapers (1/4 to
     3/4 of each coarser k_N), where a coarse band and the finer level's own noise, partly
     coherent, add (grf's weights V_l). With GRAFIC2's weights 1 - W it was 3.4% low there
-    (benchmarks/ICS.md), with independent noises per level 31% low. The shells' estimates scatter
+    (benchmarks/ICS.md), with independent noises per level 32% low. The shells' estimates scatter
     by 1% between seeds (P(k) weights their low-k ends): the bounds are 3 of those."""
     box, n0 = 100.0, 32
     grids = [zoom.parent_grid(n0), Grid(1, 2, (0,) * 3, (2 * n0,) * 3),
