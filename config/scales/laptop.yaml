@@ -97,6 +97,11 @@ zoom:
 # PM05 cleaned: 76 min wall each on 1 thread, side by side on a loaded machine); M200 at z = 0:
 # 1.68e14 Msun (+12% of the target; the DM-only check's 1.64e14 is 2.7% lighter). high
 # (509,171) not yet run: several hours
+# Remeasured (2026-12-20, seed 6 after the splice's weights, AMD EPYC, 2 threads): the Standard
+# scheme's run (95,872 particles) 6.04e7 updates in 2,916 steps, 1,303 s wall, 2,372 s CPU,
+# 611 MB; M200 at z = 0 = 1.37e14 Msun (-8.6% of the target, +0.9% of the DM-only check),
+# r200 = 1044 kpc, centre 128 kpc (0.12 r200) from the check's, no low-resolution particle
+# within 5 r200
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
