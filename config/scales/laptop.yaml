@@ -101,7 +101,8 @@ zoom:
 # scheme's run (95,872 particles) 6.04e7 updates in 2,916 steps, 1,303 s wall, 2,372 s CPU,
 # 611 MB; M200 at z = 0 = 1.37e14 Msun (-8.6% of the target, +0.9% of the DM-only check),
 # r200 = 1044 kpc, centre 128 kpc (0.12 r200) from the check's, no low-resolution particle
-# within 5 r200
+# within 5 r200; PM05 cleaned: 6.04e7 updates, 1,339 s wall, 2,510 s CPU, M200 = 1.38e14 (-7.9%),
+# centre 94 kpc from the check's
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
