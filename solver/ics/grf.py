@@ -135,20 +135,6 @@ def _wavenumbers(shape, dx):
                        sparse=True)
 
 
-def band_fields(noise, dx, pk, weight=None):
-    """delta and the displacement (psi_x, psi_y, psi_z) of white ``noise`` on a grid of spacing
-    dx (Mpc/h), its modes weighted by weight(kx, ky, kz) (None: 1)."""
-    kx, ky, kz = _wavenumbers(noise.shape, dx)
-    k = np.sqrt(kx ** 2 + ky ** 2 + kz ** 2)
-    w = 1.0 if weight is None else weight(kx, ky, kz)
-    dk = np.fft.fftn(noise) * (np.sqrt(pk(k) / dx ** 3) * w)
-    k2 = np.where(k > 0, k ** 2, 1.0)
-    fields = [np.fft.ifftn(dk).real]
-    for ki in (kx, ky, kz):
-        fields.append(np.fft.ifftn(1j * ki / k2 * dk).real)
-    return np.stack(fields)
-
-
 def coherence(kx, ky, kz, dx, r):
     """c(k) = prod_i sin(r t_i) / (r sin t_i), t_i = k_i dx / 2: the correlation at wavevector k
     of a level's unit white noise (cells dx) with its parent's (cells r dx), each parent value
@@ -162,24 +148,24 @@ def coherence(kx, ky, kz, dx, r):
     return out
 
 
-def splice_weights(grids, box, n0, level, k):
-    """a_{level,m}(k) for m = 0 .. level (module docstring) at the wavevectors k = (kx, ky, kz)."""
+def splice_weights(grids, box, n0, k):
+    """Level by level (L = 0, 1, ...), the list [a_{L,0}, ..., a_{L,L}] of the weights of the
+    levels' noises in level L's field (module docstring) at the wavevectors k = (kx, ky, kz);
+    a generator, so only two levels' lists are held at a time."""
     kx, ky, kz = k
     kk = np.sqrt(kx ** 2 + ky ** 2 + kz ** 2)
+    c = [None] + [coherence(kx, ky, kz, g.dx(box, n0), g.factor // parent.factor)
+                  for parent, g in zip(grids, grids[1:])]
     a = [1.0]
-    for l in range(1, level + 1):
-        g, parent = grids[l], grids[l - 1]
-        w = taper(kk, np.pi / parent.dx(box, n0))
-        c = coherence(kx, ky, kz, g.dx(box, n0), g.factor // parent.factor)
-        chain, corr = c, 0.0  # chain: prod_{j=m+1..l} c_j, for m = l-1 down to 0
-        for m in range(l - 1, -1, -1):
-            corr = corr + a[m] * chain
-            if m:
-                chain = chain * coherence(kx, ky, kz, grids[m].dx(box, n0),
-                                          grids[m].factor // grids[m - 1].factor)
+    yield a
+    for l in range(1, len(grids)):
+        w = taper(kk, np.pi / grids[l - 1].dx(box, n0))
+        corr = 0.0  # C_l = sum_m a_{l-1,m} prod_{j=m+1..l} c_j, by Horner from m = 0 up
+        for m in range(l):
+            corr = (corr + a[m]) * c[m + 1]
         v = -w * corr + np.sqrt(np.maximum(1.0 - w ** 2 * (1.0 - corr ** 2), 0.0))
         a = [am * w for am in a] + [v]
-    return a
+        yield a
 
 
 @dataclass
@@ -202,32 +188,38 @@ def _dft_matrix(n, x):
     return np.exp(2j * np.pi * np.outer(x, k) / n) / n
 
 
-def _sample(field, grid_from, grid_to):
-    """A level's band (on grid_from) at the cell centres of grid_to: the trigonometric
-    polynomial of its FFT, summed axis by axis (exact: the band has no power at the Nyquist
-    wavenumber; memory: one grid_to slab times grid_from's cross-section)."""
+def _sample(coeffs, grid_from, grid_to):
+    """The field whose FFT on grid_from is ``coeffs`` at the cell centres of grid_to: its
+    trigonometric polynomial, summed axis by axis (exact: a band spliced into a finer level has
+    no power at grid_from's Nyquist wavenumber; memory: one grid_to slab times grid_from's
+    cross-section)."""
     ratio = grid_to.factor / grid_from.factor
     mats = [_dft_matrix(n, (np.arange(lo, lo + m) + 0.5) / ratio - 0.5 - lo_f)
             for n, lo, m, lo_f in zip(grid_from.shape, grid_to.lo, grid_to.shape, grid_from.lo)]
-    out = []
-    for f in field:
-        c = np.tensordot(mats[0], np.fft.fftn(f), (1, 0))  # (x, j, k)
-        c = np.tensordot(c, mats[1], (1, 1))  # (x, k, y)
-        out.append(np.tensordot(c, mats[2], (1, 1)).real)  # (x, y, z)
-    return np.stack(out)
+    c = np.tensordot(mats[0], coeffs, (1, 0))  # (x, j, k)
+    c = np.tensordot(c, mats[1], (1, 1))  # (x, k, y)
+    return np.tensordot(c, mats[2], (1, 1)).real  # (x, y, z)
 
 
 def realise(seed, box, n0, grids, cosmo=None, z=60.0):
-    """The spliced linear fields on every level (see the module docstring): box in Mpc/h."""
+    """The spliced linear fields on every level (see the module docstring): box in Mpc/h.
+
+    Each level's noise is transformed once; its band in level L's field, a_{L,m} delta_k and the
+    displacement i k delta_k / k^2, is transformed back on its own level (L = m) or evaluated at
+    level L's cell centres from its modes (``_sample``)."""
     cosmo = cosmo or Cosmology()
     pk = power_spectrum(cosmo, z)
-    noises, fields = [], []
-    for g in grids:
-        noises.append(level_noise(seed, n0, grids, g.level))
-        total = 0.0
-        for m in range(g.level + 1):
-            band = band_fields(noises[m], grids[m].dx(box, n0), pk,
-                               lambda *k, m=m: splice_weights(grids, box, n0, g.level, k)[m])
-            total = total + (band if m == g.level else _sample(band, grids[m], g))
-        fields.append(total)
+    fields = [np.zeros((4, *g.shape)) for g in grids]
+    for m, g in enumerate(grids):
+        dx = g.dx(box, n0)
+        kx, ky, kz = _wavenumbers(g.shape, dx)
+        k2 = kx ** 2 + ky ** 2 + kz ** 2
+        delta_k = np.fft.fftn(level_noise(seed, n0, grids, m)) * np.sqrt(pk(np.sqrt(k2)) / dx ** 3)
+        k2 = np.where(k2 > 0, k2, 1.0)
+        for level, a in enumerate(splice_weights(grids, box, n0, (kx, ky, kz))):
+            if level < m:
+                continue
+            band = delta_k * a[m]
+            for f, c in zip(fields[level], (band, *(band * (1j * ki / k2) for ki in (kx, ky, kz)))):
+                f += np.fft.ifftn(c).real if level == m else _sample(c, g, grids[level])
     return Realisation(box, n0, list(grids), fields)
