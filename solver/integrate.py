@@ -24,6 +24,13 @@ end, with the mesh field of the positions there, while the short-range tree grav
 SPH forces go through the block steps in between. Velocity predictions inside a PM step miss
 the long-range kick's share of the time elapsed; the long-range field is smooth on the scale
 r_s >> h, so that is a common offset of all neighbours and no velocity difference feels it.
+
+Each synchronisation point has two evaluations with every particle active: the closing one of
+an interval (for its last half kicks) and the opening one of the next, made from the synchronised
+state alone so that a run resumed from a snapshot continues bit for bit. Gravity depends on the
+positions only, so the opening one takes the closing one's (acc_grav, phi: in memory, or in the
+snapshot) instead of a second walk, and the diagnostics' potential energy is the closing one's
+phi (``gravity_current``; measured in benchmarks/GRAVITY.md).
 """
 import time as wallclock
 from pathlib import Path
@@ -82,7 +89,11 @@ class Simulation:
         self.gravity_tree = gravity.GravityTree(quadrupole=params["quadrupole"])
         self.mesh = MeshGravity(params["pm_mesh"], workers=params["threads"]) \
             if self.gravity and params["pm_mesh"] else None
-        self._mesh_positions = None  # where acc_long and phi_long were computed
+        self._mesh_current = False  # acc_long, phi_long are those of the current positions
+        # acc_grav and phi hold every particle's gravity at the current positions: after an
+        # evaluation with every particle active (an interval's closing one), and in the snapshot
+        # a run resumes from (written at a synchronisation point); a drift clears it
+        self.gravity_current = False
         self.steps_since_gravity_build = REBUILD_EVERY
         self.lambda_term = 0.0 if self.cosmo is None else self.cosmo.lambda_term
         self.dt_tick = 0.0
@@ -205,6 +216,9 @@ class Simulation:
         Omega_m H0^2 r / (2 a^3) (the uniform background's pull and the Lambda term against
         a''/a: solver/cosmology.py), because the drift moves the Hubble flow exactly."""
         s = self.state
+        if self.gravity_current and targets.shape[0] == s.n:
+            self._reuse_gravity(targets, t)
+            return
         # the tree keeps its own particle order, rebuilt after every SPH sort (a refit keeps the
         # leaves, which must hold the same particles); mass and softening are re-gathered as the
         # softening changes with redshift
@@ -228,21 +242,38 @@ class Simulation:
         s.acc_grav[targets] = acc + s.acc_long[targets]
         s.acc[targets] += acc
         s.phi[targets] = phi + s.phi_long[targets]
+        self.gravity_current = targets.shape[0] == s.n
+        self._background(targets, t)
+
+    def _reuse_gravity(self, targets, t):
+        """The opening evaluation of an interval (every particle active at the positions of the
+        last one's closing evaluation): the short-range gravity acc_grav - acc_long of that
+        evaluation, or of the snapshot resumed from, instead of a second walk (GADGET-2 too uses
+        one gravity evaluation at each synchronisation point). The same arithmetic on the same
+        stored bits in a straight and a resumed run, so a resume stays exact."""
+        s = self.state
+        s.acc[targets] += s.acc_grav[targets] - s.acc_long[targets]
+        self._background(targets, t)
+
+    def _background(self, targets, t):
+        """Cosmological runs: the peculiar acceleration's background term (see _gravity)."""
         if self.cosmo is not None:
+            s = self.state
             s.acc[targets] += self.cosmo.background_term(self.cosmo.scale_factor(t)) \
                 * s.pos[targets]
 
     def _mesh_field(self):
         """The long-range acceleration and potential of every particle (acc_long, phi_long) at
         the current positions, and with it the split scale of the short-range walk; kept while
-        the positions (in the same order) do not change: the end of one synchronisation
-        interval and the start of the next."""
+        the positions do not change (the end of one synchronisation interval and the start of
+        the next; a re-sort of the particles permutes it with them). Assigned in the order of
+        the particle IDs, so it does not depend on the arrays' order (pm.MeshGravity.field)."""
         s = self.state
-        if self._mesh_positions is not None and np.array_equal(self._mesh_positions, s.pos):
+        if self._mesh_current:
             return
-        s.acc_long, s.phi_long = self.mesh.field(s.pos, s.mass, self.p["G"])
+        s.acc_long, s.phi_long = self.mesh.field(s.pos, s.mass, self.p["G"], s.ids)
         s.acc_long[s.frozen] = 0.0
-        self._mesh_positions = s.pos.copy()
+        self._mesh_current = True
 
     def _long_range_kick(self, dt):
         """Half kick of every (unfrozen) particle by the long-range field: v += acc_long dt/2
@@ -268,6 +299,7 @@ class Simulation:
         """Every particle at the start of a step of zero length, predicted = evolved values."""
         s = self.state
         self._t_sync = s.time
+        self.steps_since_gravity_build = REBUILD_EVERY  # a fresh tree, as a resumed run has
         s.ti_begin[:] = 0
         s.ti_step[:] = 0
         s.vel_pred[:] = s.vel
@@ -412,6 +444,7 @@ class Simulation:
         """Every particle from t to t_end (timestep.drift; the Hubble flow exactly in
         cosmological runs)."""
         s = self.state
+        self._mesh_current = self.gravity_current = False
         if self.cosmo is None:
             drift(t_end - t, s.pos, s.vel, s.rho, s.h, s.divv, s.frozen, s.box.ndim)
             return
@@ -430,16 +463,10 @@ class Simulation:
         s = self.state
         e = s.energies()
         mom = e.pop("momentum")
-        if self.gravity:
-            self.gravity_tree.build(s.pos, s.mass, self.softening())
-            self.steps_since_gravity_build = 0
-            split = 0.0
-            if self.mesh is not None:
-                self._mesh_field()
-                split = self.mesh.r_s
-            phi = self.gravity_tree.field(theta=self.p["opening_angle"], G=self.p["G"],
-                                          split=split)[1] + s.phi_long
-            e["potential_energy"] = 0.5 * np.sum(s.mass * phi)
+        if self.gravity:  # phi of the closing evaluation, in which every particle was active
+            if not self.gravity_current:
+                raise RuntimeError("diagnostics away from a synchronisation point")
+            e["potential_energy"] = 0.5 * np.sum(s.mass * s.phi)
             if self.lambda_term:  # the potential of the repulsion -Omega_L H0^2 r^2 / 2
                 e["potential_energy"] -= 0.5 * self.lambda_term * np.sum(
                     s.mass * np.sum(s.pos ** 2, axis=1))
@@ -605,6 +632,7 @@ def run(params, out_dir, make_state, log=print):
     if rows:
         sim.n_steps, sim.n_updates = rows[-1]["n_steps"], rows[-1]["n_updates"]
         sim.n_updates_reported = sim.n_updates
+        sim.gravity_current = sim.gravity  # the snapshot's acc_grav and phi are of its positions
     else:
         sim.initialise()
         rows.append({**sim.diagnostics(), "wall_seconds": 0.0})

@@ -55,13 +55,14 @@ def _pcs(u, w):
 
 
 @njit(cache=True)
-def _assign(pos, mass, lo, inv_cell, rho):
-    """PCS mass assignment: mass per cell (cell centres at lo + (i + 1/2) cell)."""
+def _assign(pos, mass, order, lo, inv_cell, rho):
+    """PCS mass assignment: mass per cell (cell centres at lo + (i + 1/2) cell), summed over the
+    particles in ``order``."""
     rho[...] = 0.0
     wx = np.empty(4)
     wy = np.empty(4)
     wz = np.empty(4)
-    for p in range(pos.shape[0]):
+    for p in order:
         i = _pcs((pos[p, 0] - lo[0]) * inv_cell - 0.5, wx)
         j = _pcs((pos[p, 1] - lo[1]) * inv_cell - 0.5, wy)
         k = _pcs((pos[p, 2] - lo[2]) * inv_cell - 0.5, wz)
@@ -171,18 +172,22 @@ class MeshGravity:
         self.green = green_function(self.n, smoothing)
         self.r_s = None
 
-    def field(self, pos, mass, G=1.0):
+    def field(self, pos, mass, G=1.0, ids=None):
         """(acc (N, 3), phi (N,)) of the long-range part; phi excludes each particle's own
-        long-range self-potential -G m / (sqrt(pi) r_s)."""
+        long-range self-potential -G m / (sqrt(pi) r_s). With ``ids`` the mass is assigned in
+        the order of the particle IDs, so each particle's field does not depend on the order of
+        the arrays, bit for bit (a run resumed from a snapshot, whose particles were re-sorted,
+        gets the field of the run it continues)."""
         pos = np.ascontiguousarray(pos, np.float64)
         mass = np.ascontiguousarray(mass, np.float64)
+        order = np.arange(pos.shape[0]) if ids is None else np.argsort(ids, kind="stable")
         lo = pos.min(axis=0)
         hi = pos.max(axis=0)
         extent = max(float((hi - lo).max()), 1e-300)
         cell = extent / (self.n - 2 * MARGIN) * (1.0 + 1e-9)
         corner = 0.5 * (lo + hi) - 0.5 * self.n * cell
         rho = np.empty((self.n, self.n, self.n))
-        _assign(pos, mass, corner, 1.0 / cell, rho)
+        _assign(pos, mass, order, corner, 1.0 / cell, rho)
         phi_mesh = _convolve(rho, self.green, self.workers)
         grad = np.empty((self.n, self.n, self.n, 3))
         _gradient(phi_mesh, grad)

@@ -1,5 +1,9 @@
 """Checkpoint/restart: a run killed after a snapshot and started again ends bit-identical to one
-run straight through (every snapshot is a complete synchronised state)."""
+run straight through (every snapshot is a complete synchronised state): a Sedov blast, and a
+cosmological TreePM run with gas, whose intervals open with the gravity of the last one's closing
+evaluation (from memory when run straight, from the snapshot when resumed) and whose mesh field
+does not depend on the particles' order, which the SPH sort changes."""
+import h5py
 import numpy as np
 import pandas as pd
 import pytest
@@ -7,10 +11,12 @@ import pytest
 from solver import integrate, io
 from solver.io import read_params
 from solver.setups import resolve
-from tests.conftest import read
 
 PARAMS = dict(setup="sedov", resolution=12, t_end=0.01, output_times=[0.0025, 0.005, 0.01],
               n_diagnostics=8)
+# 12 across: at 8 the relative criterion's walk was the same with and without the reuse
+TREEPM = dict(setup="zeldovich", resolution=12, gas=True, z_end=40.0,
+              output_redshifts=[55.0, 50.0, 40.0], n_diagnostics=12)
 
 
 WALL_CLOCK_COLUMNS = ("wall_seconds", "wall_left_seconds", "us_per_update")
@@ -20,8 +26,9 @@ class Killed(Exception):
     pass
 
 
-def test_restart_is_bit_identical(tmp_path, monkeypatch):
-    p, setup = resolve(PARAMS)
+@pytest.mark.parametrize("params", [PARAMS, TREEPM], ids=["sedov", "treepm"])
+def test_restart_is_bit_identical(tmp_path, monkeypatch, params):
+    p, setup = resolve(params)
     integrate.run(p, tmp_path / "straight", setup.make_state, log=lambda *_: None)
 
     real_write = io.write_snapshot
@@ -38,10 +45,11 @@ def test_restart_is_bit_identical(tmp_path, monkeypatch):
     monkeypatch.setattr(io, "write_snapshot", real_write)
     integrate.run(p, tmp_path / "resumed", setup.make_state, log=lambda *_: None)
 
-    a, b = read(tmp_path / "straight" / "final.h5"), read(tmp_path / "resumed" / "final.h5")
-    for key in ("Coordinates", "Velocities", "InternalEnergy", "Density", "SmoothingLength",
-                "AlphaAV", "ParticleIDs"):
-        assert np.array_equal(a[key], b[key]), key
+    with h5py.File(tmp_path / "straight" / "final.h5") as a, \
+            h5py.File(tmp_path / "resumed" / "final.h5") as b:
+        for part in (g for g in a if g.startswith("PartType")):
+            for name in a[part]:
+                assert np.array_equal(a[part][name][...], b[part][name][...]), (part, name)
     da = pd.read_csv(tmp_path / "straight" / "diagnostics.csv")
     db = pd.read_csv(tmp_path / "resumed" / "diagnostics.csv")
     timed = [c for c in WALL_CLOCK_COLUMNS if c in da]

@@ -93,6 +93,20 @@ def test_mesh_against_direct_long_range(clustered_cube, smoothing, bound):
     assert np.sqrt(np.mean((phi - ref_phi) ** 2)) < 1e-4 * np.sqrt(np.mean(ref_phi ** 2))
 
 
+def test_mesh_field_does_not_depend_on_the_particle_order(clustered_cube):
+    """With the particle IDs the mass is assigned in their order, so a permutation of the arrays
+    permutes the field, bit for bit (a resumed run, whose particles the SPH sort reordered, gets
+    the field of the run it continues); in array order the sums round differently."""
+    pos, mass = clustered_cube
+    ids = np.arange(pos.shape[0])
+    perm = np.random.default_rng(3).permutation(pos.shape[0])
+    mesh = MeshGravity(32, workers=2)
+    acc, phi = mesh.field(pos, mass, ids=ids)
+    acc_p, phi_p = mesh.field(pos[perm], mass[perm], ids=ids[perm])
+    assert np.array_equal(acc_p, acc[perm]) and np.array_equal(phi_p, phi[perm])
+    assert not np.array_equal(mesh.field(pos[perm], mass[perm])[0], acc[perm])
+
+
 def treepm_field(pos, mass, eps, G, n_mesh=64, alpha=None, theta=None, a_old=None):
     """TreePM accelerations as the integrator computes them: mesh, then the short-range walk
     with the relative criterion (a_old: a first geometric pass, as in a run's first step)."""
