@@ -59,10 +59,13 @@ idealized:
 # 2.09e13 (+4.7%; the 200-particle halo's M200 scatters by 10-20% under any small change,
 # benchmarks/GRAVITY.md); the high zoom run DM only 1.58e13 (-25%, centre 0.47 r200 away,
 # M(<2 Mpc) -1.6%). Before those weights (2026-12-18): 1.99e13, 2.13e13; the standard runs
-# 2.12e13-2.13e13, the two high ones 1.59e13-1.60e13 (25% lighter, centre 0.18 r200 away). The cause is a major merger at z = 0 (benchmarks/ICS.md): the standard halo
-# doubles its M200 between z = 0.19 and 0, when the high one is 38% the heavier; at z = 0 the
-# standard holds 2-3 cores of 2-4e12 Msun. M(<2 Mpc) agrees to 1.6-6%, so the 5% of issue 15 is
-# no test at this scale. As in the paper, `high` refines further only an
+# 2.12e13-2.13e13, the two high ones 1.59e13-1.60e13 (25% lighter, centre 0.18 r200 away).
+# After the single gravity evaluation per synchronisation point (2026-12-20, the CI's DAG):
+# check 1.86e13 (-6.8%), the six standard runs 1.87e13-1.93e13, the two high ones 15-16%
+# lighter, centres 0.39-0.40 r200 away. The cause is a major merger at z = 0
+# (benchmarks/ICS.md): the standard halo doubles its M200 between z = 0.19 and 0, when the high
+# one is 38% the heavier; at z = 0 the standard holds 2-3 cores of 2-4e12 Msun. M(<2 Mpc)
+# agrees to 1.6-6%, so the 5% of issue 15 is no test at this scale. As in the paper, `high` refines further only an
 # inner region (3 r200 here; standard's [2, 2] adds no level there). merge_radius stays 1 (no
 # merging): 0.7 biased the force on the finest particles by 1.1e-4 (above the 1e-4 bound), and
 # at 0.9 (bias 1.4e-5) candidate 0's check ended at +12.2%, outside the tolerance
