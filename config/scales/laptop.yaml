@@ -102,7 +102,13 @@ zoom:
 # 611 MB; M200 at z = 0 = 1.37e14 Msun (-8.6% of the target, +0.9% of the DM-only check),
 # r200 = 1044 kpc, centre 128 kpc (0.12 r200) from the check's, no low-resolution particle
 # within 5 r200; PM05 cleaned: 6.04e7 updates, 1,339 s wall, 2,510 s CPU, M200 = 1.38e14 (-7.9%),
-# centre 94 kpc from the check's
+# centre 94 kpc from the check's. The other four (same code, 99cd36e; walls on a machine shared
+# with benchmarks for control and constant): control 2,015 s wall / 2,575 s CPU, M200 1.365e14
+# (-9.0%); constant 2,325 / 2,544, 1.374e14 (-8.4%); cleaned 1,228 / 2,271, 1.370e14 (-8.6%);
+# TP13 cleaned 1,157 / 2,178, 1.371e14 (-8.6%); each 6.04e7 updates, centres 77-129 kpc from the
+# check's, no low-resolution particle within 5 r200: all six within 10%, spread 1.2%. Before
+# the single gravity evaluation per synchronisation point, which took 34-40% off the CPU of
+# the runs measured with it (benchmarks/GRAVITY.md)
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
