@@ -7,6 +7,12 @@ scale: laptop
 # The paper's Table 1 schemes run in the MHD tests and the cluster runs.
 schemes: [standard, control, constant, cleaned, pm05_cleaned, tp13_cleaned]
 
+# The cluster runs' resolutions (sec. 4): standard (the six schemes; required) and high (Cleaned
+# and PM05 cleaned at 8x the mass resolution, sec. 4.2: Figs 9-11 and their claims), the DAG's
+# longest jobs; without `high` those figures are not made and the scorecard marks their claims
+# as not measured.
+resolutions: [standard, high]
+
 # Hyperbolic cleaning parameter sigma of the main runs (eq. 6), > 0.
 sigma: 1.0
 

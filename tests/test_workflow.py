@@ -304,6 +304,41 @@ def test_docs_from_a_finished_dag(ci, tmp_path):
     assert table in text
 
 
+def test_docs_name_the_figures_not_made(ci, tmp_path):
+    """A DAG without the high runs makes no Figs 9-11: `make docs` copies the others, removes
+    those of an earlier call and names them above the scorecard."""
+    from solver.figures import docs
+    results = tmp_path / "results"
+    shutil.copytree(ci / "figures", results / "figures")
+    shutil.copy(ci / "claims.csv", results)
+    absent = ["fig09_cluster_maps_high", "fig10_resistivity_profiles", "fig11_emission"]
+    out = tmp_path / "figures"
+    out.mkdir()
+    (out / f"{absent[0]}.png").write_bytes(b"stale")
+    for name in absent:
+        (results / "figures" / f"{name}.png").unlink()
+    readme = tmp_path / "README.md"
+    readme.write_text(f"{docs.SCORECARD_BEGIN}\n{docs.SCORECARD_END}\n")
+    _, made = docs.write(results, out, readme)
+    assert made == len(docs.PAPER_FIGURES) - 3
+    assert sorted(p.stem for p in out.glob("*.png")) == \
+        sorted(set(docs.PAPER_FIGURES) - set(absent))
+    assert f"Not made in this run (their runs are not configured): {', '.join(absent)}." in \
+        readme.read_text()
+
+
+def test_without_the_high_runs(copy):
+    """`resolutions: [standard]` plans no high zoom or run and no Fig. 9-11, and still the
+    scorecard; a list without `standard` is refused before any job."""
+    run = snakemake(copy, "-n", "--config", "scale=ci", "resolutions=[standard]")
+    out = run.stdout + run.stderr
+    assert run.returncode == 0, out[-3000:]
+    assert "cosmo/high" not in out and "ics/high" not in out and "fig09" not in out
+    assert "rule claims:" in out and "cosmo/standard/cleaned" in out
+    run = snakemake(copy, "-n", "--config", "scale=ci", "resolutions=[high]")
+    assert run.returncode != 0 and "key 'resolutions'" in run.stdout + run.stderr
+
+
 def test_report(ci):
     """`snakemake --report` bundles every figure with its caption into one HTML file."""
     work = ci.parents[1]

@@ -1,9 +1,11 @@
 """``make docs``: the paper's figures (PNG) and the scorecard where a reader sees them first,
 from a finished DAG's results/{scale}/ (the laptop scale by default):
 
-* docs/figures/{name}.png for each of PAPER_FIGURES, the set under MAX_BYTES;
-* docs/figures/claims.md, the scorecard (results/{scale}/claims.csv) as a Markdown table;
-* the same table in README.md, between the SCORECARD_BEGIN and SCORECARD_END markers.
+* docs/figures/{name}.png for each of PAPER_FIGURES the DAG made (a run configured without
+  the `high` resolution makes no Figs 9-11), the set under MAX_BYTES;
+* docs/figures/claims.md, the scorecard (results/{scale}/claims.csv) as a Markdown table, with
+  a line naming the paper's figures not made;
+* the same in README.md, between the SCORECARD_BEGIN and SCORECARD_END markers.
 
     python -m solver.figures.docs results/laptop docs/figures README.md
 """
@@ -24,8 +26,9 @@ SCORECARD_BEGIN = "<!-- scorecard: written by `make docs` -->"
 SCORECARD_END = "<!-- end of the scorecard -->"
 
 
-def markdown(card, scale):
-    """The scorecard as a Markdown table (the | in a cell escaped)."""
+def markdown(card, scale, missing=()):
+    """The scorecard as a Markdown table (the | in a cell escaped), after a line naming the
+    figures of ``missing``."""
     cols = ["section", "claim", "paper", "ours", "verdict", "reason"]
     cell = lambda v: str(v).replace("|", "\\|")  # noqa: E731
     lines = [f"Scorecard at the `{scale}` scale ({len(card)} claims: "
@@ -33,17 +36,23 @@ def markdown(card, scale):
                          for v in dict.fromkeys(card["verdict"])) + ").", "",
              "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(cell(r[c]) for c in cols) + " |" for _, r in card.iterrows()]
+    if missing:
+        lines = [f"Not made in this run (their runs are not configured): {', '.join(missing)}.",
+                 ""] + lines
     return "\n".join(lines) + "\n"
 
 
 def write(results, out, readme):
-    """Copy the figures, write claims.md and the README's table; a ValueError if a figure or
-    the scorecard is missing or the figures exceed MAX_BYTES."""
+    """Copy the figures the DAG made, write claims.md and the README's table; a ValueError if
+    the scorecard is missing (the DAG has not finished) or the figures exceed MAX_BYTES. Figures
+    of an earlier call that this DAG did not make are removed. Returns the figures' bytes and
+    count."""
     results, out, readme = Path(results), Path(out), Path(readme)
+    if not (results / "claims.csv").exists():
+        raise ValueError(f"make docs: run the DAG first; missing {results / 'claims.csv'}")
     pngs = [results / "figures" / f"{name}.png" for name in PAPER_FIGURES]
-    missing = [str(p) for p in pngs if not p.exists()]
-    if missing or not (results / "claims.csv").exists():
-        raise ValueError(f"make docs: run the DAG first; missing {missing or results / 'claims.csv'}")
+    missing = [p.stem for p in pngs if not p.exists()]
+    pngs = [p for p in pngs if p.exists()]
     total = sum(p.stat().st_size for p in pngs)
     if total > MAX_BYTES:
         raise ValueError(f"make docs: the figures hold {total / 1e6:.1f} MB, above "
@@ -51,8 +60,10 @@ def write(results, out, readme):
     out.mkdir(parents=True, exist_ok=True)
     for p in pngs:
         shutil.copyfile(p, out / p.name)
+    for name in missing:
+        (out / f"{name}.png").unlink(missing_ok=True)
     card = pd.read_csv(results / "claims.csv", keep_default_na=False)
-    table = markdown(card, results.name)
+    table = markdown(card, results.name, missing)
     with atomic_path(out / "claims.md") as tmp:
         tmp.write_text(table)
     text = readme.read_text()
@@ -62,9 +73,10 @@ def write(results, out, readme):
     _, tail = rest.split(SCORECARD_END, 1)
     with atomic_path(readme) as tmp:
         tmp.write_text(f"{head}{SCORECARD_BEGIN}\n{table}{SCORECARD_END}{tail}")
-    return total
+    return total, len(pngs)
 
 
 if __name__ == "__main__":
-    n = write(*sys.argv[1:4])
-    print(f"docs: {len(PAPER_FIGURES)} figures ({n / 1e6:.1f} MB) and the scorecard")
+    n, made = write(*sys.argv[1:4])
+    print(f"docs: {made} of the paper's {len(PAPER_FIGURES)} figures ({n / 1e6:.1f} MB) and "
+          "the scorecard")

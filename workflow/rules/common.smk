@@ -252,9 +252,11 @@ def cluster_figure_inputs(name):
 
 
 def cluster_figures():
-    """The cluster figures with at least one scheme configured for each of their inputs."""
+    """The cluster figures with at least one scheme configured for each of their inputs and
+    each input's resolution configured."""
     return [name for name, inputs in CLUSTER_FIGURES.items()
-            if all(configured(schemes) for _, _, schemes, _ in inputs)]
+            if all(configured(schemes) and res in config["resolutions"]
+                   for _, res, schemes, _ in inputs)]
 
 
 SWEEP_SCHEME = "cleaned"
@@ -279,16 +281,18 @@ def sweep_runs(scale):
 
 
 def zoom_products(scale):
-    """Both resolutions' zoom ICs and the contamination table of the `standard` zoom."""
+    """The configured resolutions' zoom ICs and the contamination table of the `standard`
+    zoom."""
     return [*expand("results/{scale}/ics/{resolution}/particles.h5", scale=scale,
-                    resolution=["standard", "high"]),
+                    resolution=config["resolutions"]),
             f"results/{scale}/ics/standard/contamination.csv"]
 
 
 def claims_inputs(wc):
     """The files the scorecard reads (solver/analysis/claims.measure's names), for the
     configured schemes: the idealised MHD runs of Figs 1-4 and A1, the standard cluster runs'
-    histories and profiles, the high runs' slices and profiles, the high Cleaned emission."""
+    histories and profiles, the high runs' slices and profiles and the high Cleaned emission
+    (if `high` is configured)."""
     files = {}
     for s in configured(MAP_SCHEMES):
         files[f"ot_{s}"] = f"{run_dir(wc.scale, 'orszag_tang', s)}/final.h5"
@@ -303,6 +307,8 @@ def claims_inputs(wc):
         files[f"history_{s}"] = cluster("standard", s, "history.csv")
         files[f"profiles_{s}"] = cluster("standard", s, "profiles.csv")
         files.setdefault("gas_mass_from", cluster("standard", s, "final.h5"))
+    if "high" not in config["resolutions"]:
+        return files
     for s in configured(["cleaned", "pm05_cleaned"]):
         files[f"high_slices_{s}"] = cluster("high", s, "slices.h5")
         files[f"high_profiles_{s}"] = cluster("high", s, "profiles.csv")

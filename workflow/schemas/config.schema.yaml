@@ -17,6 +17,15 @@ properties:
     uniqueItems: true
     minItems: 1
     default: [standard, control, constant, cleaned, pm05_cleaned, tp13_cleaned]
+  resolutions:
+    description: "resolutions of the cluster runs: standard (required) and high (sec. 4.2)"
+    type: array
+    items:
+      type: string
+      enum: [standard, high]
+    uniqueItems: true
+    contains: {const: standard}
+    default: [standard, high]
   sigma:
     description: "cleaning parameter sigma of the main runs (eq. 6)"
     type: number
