@@ -18,6 +18,9 @@ across. CPU time counts every thread (process_time). The projection multiplies, 
         and check runs in results/laptop/ics, the cluster runs in results/laptop/cosmo), which
         the paper's runs share (the same timestep criteria, ln a range and max step);
     the fitted cost at the run's particle number.
+Beside each projection: the CPU per update the laptop run itself took (its benchmark.tsv), a
+check of the sphere's figure on the clustered matter of a whole run (the code version of the
+laptop run, which may be older than the sphere's).
 """
 import argparse
 import json
@@ -64,6 +67,17 @@ def updates_per_particle(path):
     return d["n_updates"].iloc[-1] / n
 
 
+def measured_cost(path):
+    """CPU microseconds per particle update of a finished laptop run (Snakemake's
+    benchmark.tsv cpu_time over its updates), or None: the check of the sphere's figure on the
+    clustered matter the projection is for."""
+    bench, diag = path / "benchmark.tsv", path / "diagnostics.csv"
+    if not (bench.exists() and diag.exists()):
+        return None
+    cpu = pd.read_csv(bench, sep="\t")["cpu_time"].iloc[-1]
+    return 1e6 * cpu / pd.read_csv(diag)["n_updates"].iloc[-1]
+
+
 def paper_particles():
     """(parent, standard, high) particle numbers (gas included) of the paper-scale ICs."""
     cfg = yaml.safe_load(Path("config/scales/paper.yaml").read_text())["zoom"]["ics"]
@@ -108,8 +122,10 @@ def main():
             continue
         us = a0 + b * np.log(numbers[k])
         hours = numbers[k] * upp * us * 1e-6 / 3600
+        seen = measured_cost(path)
+        seen = "" if seen is None else f"  (the laptop run: {seen:.1f} us/update)"
         print(f"  {name:8s} N = {numbers[k]:.3g}  {upp:6.0f} updates/particle (laptop)  "
-              f"{us:5.1f} us/update  {hours:8.0f} CPU-hours")
+              f"{us:5.1f} us/update  {hours:8.0f} CPU-hours{seen}")
 
 
 if __name__ == "__main__":

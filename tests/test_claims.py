@@ -134,6 +134,7 @@ def test_a_missing_run_is_not_a_verdict():
     card = verdicts(m)
     late = card[card["section"].isin(["4.2", "4.3"])]
     assert (late["verdict"] == claims.NOT_COMPARABLE).all() and len(late) == 10
+    assert (late["ours"] == "n/a").all() and late["reason"].str.startswith("not measured").all()
     assert (card[~card["section"].isin(["4.2", "4.3"])]["verdict"] == claims.HOLDS).all()
 
 

@@ -172,6 +172,7 @@ class _Card:
         if any(not np.all(np.isfinite(v)) for v in values):
             verdict, why = NOT_COMPARABLE, ("not measured: a run is not configured, or the "
                                             "region holds no gas at this resolution")
+            ours = "n/a"
         elif absolute and not self.paper_cluster:
             verdict = NOT_COMPARABLE
             why = (f"the cluster has M200 = {_fmt(self.m200)} Msun, not the paper's "
@@ -233,14 +234,12 @@ def _idealised(card, m):
 def _cluster(card, m):
     masses = np.array([_get(m, f"std.{s}.m200") for s in CLUSTER])
     card.add("4", "All six schemes give a cluster of M200 = 1.51e14 Msun",
-             "1.51e14 Msun", f"{_fmt(np.nanmin(masses))} - {_fmt(np.nanmax(masses))} Msun"
-             if np.isfinite(masses).any() else "n/a",
+             "1.51e14 Msun", f"{_fmt(np.min(masses))} - {_fmt(np.max(masses))} Msun",
              bool(np.all(np.abs(masses / PAPER_M200 - 1.0) <= M200_TOLERANCE)),
              f"not all within {M200_TOLERANCE:.0%} of 1.51e14", values=[masses])
     spread = float(np.max(masses) / np.min(masses) - 1.0)
     card.add("4", "The scheme has negligible impact on M200 (all six the same)",
-             f"spread < {M200_SPREAD:.0%}", f"spread {spread:.1%}" if np.isfinite(spread)
-             else "n/a", spread <= M200_SPREAD,
+             f"spread < {M200_SPREAD:.0%}", f"spread {spread:.1%}", spread <= M200_SPREAD,
              f"the six M200 differ by {spread:.1%}", values=[spread])
     for schemes, value, text in ((("control", "constant"), 1e-6, "Control and Constant"),
                                  (("tp13_cleaned",), 1e-10, "TP13 cleaned")):
@@ -286,7 +285,7 @@ def _high(card, m):
         card.add("4.2", f"The high-resolution {label} run is the same cluster (M200 within "
                         f"{SAME_CLUSTER_M200:.0%}, centre within {SAME_CLUSTER_CENTRE} r200 "
                         f"of the standard run's)", "the same cluster",
-                 f"M200 {dm:+.1%}, centre {dc:.2f} r200" if np.isfinite(dm + dc) else "n/a",
+                 f"M200 {dm:+.1%}, centre {dc:.2f} r200",
                  abs(dm) <= SAME_CLUSTER_M200 and dc <= SAME_CLUSTER_CENTRE,
                  f"M200 differs by {dm:+.1%} and the centre by {dc:.2f} r200", values=[dm, dc])
     for key, value, text in (("high.cleaned.B_centre", 1.5e-6, "a centre of 1.5 uG in the "
