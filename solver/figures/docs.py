@@ -2,18 +2,20 @@
 from a finished DAG's results/{scale}/ (the laptop scale by default):
 
 * docs/figures/{name}.png for each of PAPER_FIGURES the DAG made (a run configured without
-  the `high` resolution makes no Figs 9-11), the set under MAX_BYTES;
+  the `high` resolution makes no Figs 9-11), resampled to at most MAX_SIDE pixels a side (a
+  README shows them narrower; the twelve at the DAG's resolution hold about 8 MB), the set
+  under MAX_BYTES;
 * docs/figures/claims.md, the scorecard (results/{scale}/claims.csv) as a Markdown table, with
   a line naming the paper's figures not made;
 * the same in README.md, between the SCORECARD_BEGIN and SCORECARD_END markers.
 
     python -m solver.figures.docs results/laptop docs/figures README.md
 """
-import shutil
 import sys
 from pathlib import Path
 
 import pandas as pd
+from PIL import Image
 
 from ..io import atomic_path
 
@@ -22,6 +24,7 @@ PAPER_FIGURES = ["fig01_orszag_tang", "fig02_orszag_tang_divb", "fig03_blast",
                  "fig07_cluster_profiles", "fig08_cluster_history", "fig09_cluster_maps_high",
                  "fig10_resistivity_profiles", "fig11_emission", "figA1_shocktube_1b"]
 MAX_BYTES = 5_000_000
+MAX_SIDE = 1000
 SCORECARD_BEGIN = "<!-- scorecard: written by `make docs` -->"
 SCORECARD_END = "<!-- end of the scorecard -->"
 
@@ -53,13 +56,16 @@ def write(results, out, readme):
     pngs = [results / "figures" / f"{name}.png" for name in PAPER_FIGURES]
     missing = [p.stem for p in pngs if not p.exists()]
     pngs = [p for p in pngs if p.exists()]
-    total = sum(p.stat().st_size for p in pngs)
+    out.mkdir(parents=True, exist_ok=True)
+    for p in pngs:
+        with Image.open(p) as im, atomic_path(out / p.name) as tmp:
+            s = min(1.0, MAX_SIDE / max(im.size))
+            small = im.resize((round(im.width * s), round(im.height * s)), Image.LANCZOS)
+            small.save(tmp, "PNG", optimize=True)
+    total = sum((out / p.name).stat().st_size for p in pngs)
     if total > MAX_BYTES:
         raise ValueError(f"make docs: the figures hold {total / 1e6:.1f} MB, above "
                          f"{MAX_BYTES / 1e6:.0f} MB")
-    out.mkdir(parents=True, exist_ok=True)
-    for p in pngs:
-        shutil.copyfile(p, out / p.name)
     for name in missing:
         (out / f"{name}.png").unlink(missing_ok=True)
     card = pd.read_csv(results / "claims.csv", keep_default_na=False)
