@@ -32,7 +32,10 @@ idealized:
   # Measured (standard scheme, 2 threads): Orszag-Tang 256 x 296 = 75776 particles, 3214 steps,
   # 1.2e8 particle updates, 6 min 49 s wall on a quiet machine (2026-12-17; benchmarks/SPH.md);
   # blast 256 x 296, 781 steps, 3.4e7 updates, 7.4 min wall / 3.7 min CPU on a shared machine at
-  # load 4-10 (before the 1.4-2x faster pair loops). runtime has ample headroom.
+  # load 4-10 (before the 1.4-2x faster pair loops). Remeasured (2026-12-20, AMD EPYC, the DAG
+  # alone on 2 cores): Orszag-Tang 1.22e8 updates, 382-446 s wall, 657-804 s CPU per scheme;
+  # blast 3.4e7 updates, 112-123 s wall, 196-198 s CPU (cleaning_speed~signal 142-147 s,
+  # 244-249 s). runtime has ample headroom.
   orszag_tang:
     params: {resolution: 256, t_end: 1.0, output_times: [0.5, 1.0]}
     threads: 2
