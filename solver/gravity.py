@@ -33,7 +33,7 @@ infinity). ``refit`` keeps the topology but recomputes boxes and moments.
 
 TreePM split (``field(..., split=r_s)``). The Newtonian kernel is split as erfc(r/2 r_s)/r +
 erf(r/2 r_s)/r (GADGET-2, Springel 2005 sec. 3); the walk sums the first, with the factors of
-split_factors on the monopole, quadrupole and trace terms, and skips nodes beyond
+split_terms on the monopole, quadrupole and trace terms, and skips nodes beyond
 r_cut = CUTOFF r_s (where the short-range force is 1e-4 of Newton's) unless they lie within the
 softening, whose pairs are summed here whatever r_cut (the mesh's part is not softened).
 
@@ -196,28 +196,43 @@ def _groups(ranks, gnode, gmax):
 
 
 # -- the short-range kernel of TreePM (the long-range part: solver/pm.py) ----------------------
+# exp(y) on [-4.5^2/32, 0]: the degree-7 Chebyshev interpolant as powers of y (relative error
+# 2.6e-11, 8.3e-10 after split_terms' five squarings)
+_EXP7 = (0.9999999999852675, 0.9999999970183884, 0.4999999007705401, 0.16666540518868753,
+         0.041658761653907826, 0.008306268019589681, 0.0013369447702060787,
+         0.00014499847557434395)
+
+
 @njit(cache=True, inline="always", error_model="numpy")
-def split_factors(u):
-    """(f0, f1, f2, f3) at u = r / 2 r_s of the split of -1/r into erfc(u)/r (short range) and
-    erf(u)/r (long range):
+def split_terms(r2, inv2rs):
+    """(1/r, f0, f1, f2, f3) at the squared distance r2 > 0, where f_n are the factors at
+    u = r inv2rs = r / 2 r_s of the split of -1/r into erfc(u)/r (short range) and erf(u)/r
+    (long range):
         f0 = erfc u,  f1 = f0 + 2u e,  f2 = f1 + 4/3 u^3 e,  f3 = f2 + 8/15 u^5 e
     with e = exp(-u^2) / sqrt pi,
     the factors of the Newtonian potential, force and quadrupole terms (1 at r << r_s; the
     radial derivatives phi'/r, (phi'/r)'/r, ((phi'/r)'/r)'/r of -f0/r are f1/r^3, -3 f2/r^5,
     15 f3/r^7). Branch-free arithmetic so that loops over targets vectorise (a table lookup or
-    a libm exp does not): exp(-u^2) as the 32nd power of a degree-10 Taylor polynomial at
-    -u^2/32 and erfc by Abramowitz & Stegun 7.1.26, absolute error 1.4e-7 (tested); u is
-    clamped at 4.5, where f3 < 1e-6 (no interaction reaches it: CUTOFF / 2 = 3.25)."""
-    u = min(u, 4.5)
+    a libm exp does not): erfc by Abramowitz & Stegun 7.1.26, t P(t) e with t = 1/(1 + p u),
+    absolute error 1.4e-7 (tested), and exp(-u^2) as the 32nd power of a degree-7 polynomial
+    at -u^2/32 (_EXP7); one division gives both 1/r and t: q = 1/(r (1 + p u)), 1/r = q (1 + p u),
+    t = q r (a division and a square root are most of a lane's cost: benchmarks/GRAVITY.md,
+    "Where a walk's time goes now"). u is clamped at 4.5, where f3 < 1e-6 (no interaction
+    reaches it: CUTOFF / 2 = 3.25)."""
+    r = np.sqrt(r2)
+    u = min(r * inv2rs, 4.5)
+    d = 1.0 + 0.3275911 * u
+    q = 1.0 / (r * d)
+    rinv = q * d
+    t = q * r
     y = -u * u / 32.0
-    e = 1.0 + y * (1.0 + y * (1 / 2 + y * (1 / 6 + y * (1 / 24 + y * (1 / 120 + y * (
-        1 / 720 + y * (1 / 5040 + y * (1 / 40320 + y * (1 / 362880 + y / 3628800)))))))))
+    e = _EXP7[0] + y * (_EXP7[1] + y * (_EXP7[2] + y * (_EXP7[3] + y * (_EXP7[4] + y * (
+        _EXP7[5] + y * (_EXP7[6] + y * _EXP7[7]))))))
     e = e * e
     e = e * e
     e = e * e
     e = e * e
     e = e * e
-    t = 1.0 / (1.0 + 0.3275911 * u)
     f0 = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (
         -1.453152027 + t * 1.061405429)))) * e
     e *= 0.5641895835477563  # 1 / sqrt(pi)
@@ -225,7 +240,7 @@ def split_factors(u):
     f1 = f0 + 2.0 * u * e
     f2 = f1 + 4.0 / 3.0 * u3 * e
     f3 = f2 + 8.0 / 15.0 * u3 * u * u * e
-    return f0, f1, f2, f3
+    return rinv, f0, f1, f2, f3
 
 
 @njit(cache=True, error_model="numpy")
@@ -249,8 +264,7 @@ def _short_pair(r2, h, rs, inv2rs):
     pairs f1/r^3 and f0/r (as in the vectorised pass of _flush_leaves, bit for bit), softened
     ones the spline minus the long-range kernel."""
     if r2 >= h * h:
-        rinv = 1.0 / np.sqrt(r2)
-        f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
+        rinv, f0, f1, f2, f3 = split_terms(r2, inv2rs)
         return f1 * (rinv * rinv * rinv), f0 * rinv
     fac, pot = spline_pair(r2, h)
     lfac, lpot = long_range_pair(np.sqrt(r2), rs)
@@ -263,19 +277,17 @@ def _node_field(dx, dy, dz, m, q0, q1, q2, q3, q4, q5, tr, quad, split, inv2rs):
     """Field of a node (mass m, second moments q = traceless Q and trace T) at d = x - com:
     a = -f1 m d/r^3 + f2 Q d/r^5 - 5/2 f3 (d.Q.d) d/r^7 + 5/2 (f2 - f3) T d/r^5,
     phi = -f0 m/r - f2 (d.Q.d)/(2 r^5) + (f1 - f2) T/(2 r^3)  (G = 1), with the f_n of
-    split_factors for the short-range kernel (split, inv2rs = 1 / 2 r_s) and f_n = 1 for
+    split_terms for the short-range kernel (split, inv2rs = 1 / 2 r_s) and f_n = 1 for
     Newton's, where
     the trace terms vanish (the multipole expansion of the kernel, sec. 2 of Springel 2005 for
     monopoles; the trace enters because the split kernel is not harmonic)."""
     r2 = dx * dx + dy * dy + dz * dz
-    rinv = 1.0 / np.sqrt(r2)
-    rinv2 = rinv * rinv
-    f0 = 1.0
-    f1 = 1.0
-    f2 = 1.0
-    f3 = 1.0
     if split:
-        f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
+        rinv, f0, f1, f2, f3 = split_terms(r2, inv2rs)
+    else:
+        rinv = 1.0 / np.sqrt(r2)
+        f0 = f1 = f2 = f3 = 1.0
+    rinv2 = rinv * rinv
     mr3 = m * rinv * rinv2 * f1
     ax = -mr3 * dx
     ay = -mr3 * dy
@@ -438,13 +450,15 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
                 r2 = dx * dx + dy * dy + dz * dz
                 h = max(ch[k], hj)
                 newton = (r2 >= h * h) & (r2 > 0.0)
-                rinv = 1.0 / np.sqrt(r2) if newton else 0.0
-                fac = rinv * rinv * rinv  # as in spline_pair and _short_pair
-                pot = rinv
-                if split:
-                    f0, f1, f2, f3 = split_factors(r2 * rinv * inv2rs)
-                    fac = f1 * fac
-                    pot = f0 * pot
+                if split:  # as in _short_pair (r2 = 1 stands in where the pair is not used)
+                    rinv, f0, f1, f2, f3 = split_terms(r2 if newton else 1.0, inv2rs)
+                    rinv = rinv if newton else 0.0
+                    fac = f1 * (rinv * rinv * rinv)
+                    pot = f0 * rinv
+                else:  # as in spline_pair
+                    rinv = 1.0 / np.sqrt(r2) if newton else 0.0
+                    fac = rinv * rinv * rinv
+                    pot = rinv
                 cax[k] -= mj * fac * dx
                 cay[k] -= mj * fac * dy
                 caz[k] -= mj * fac * dz
@@ -477,7 +491,7 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                   node_ctr, node_half, npow, rs):
     """One walk per group of targets (ranks[gstart[g]:gstart[g+1]], tree order).
 
-    With a split scale rs > 0 the walk sums only the short-range kernel (split_factors), and a
+    With a split scale rs > 0 the walk sums only the short-range kernel (split_terms), and a
     node whose box lies beyond r_cut = CUTOFF rs of a target contributes nothing to it, unless
     it is within their softening: the mesh's long-range part is not softened, so every pair
     inside the softening must be summed here (spline minus long-range kernel), even where the

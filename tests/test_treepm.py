@@ -10,7 +10,7 @@ import pytest
 from scipy.special import erf, erfc
 
 from solver.gravity import (GravityTree, _short_pair, direct_summation, long_range_pair,
-                            spline_pair, split_factors)
+                            spline_pair, split_terms)
 from solver.pm import MeshGravity
 from solver.setups import resolve
 from solver.units import COSMO
@@ -18,18 +18,20 @@ from tests.scales import distinct
 from tests.test_gravity import plummer, rel_err, two_species_plummer
 
 
-def test_split_factors_against_scipy():
+def test_split_terms_against_scipy():
     """f0..f3 of the erfc split from the vectorisable closed form: Abramowitz & Stegun 7.1.26
-    bounds erfc's absolute error by 1.5e-7, and the exponential's Taylor power adds < 1e-8."""
-    u = np.linspace(0.0, 4.5, 20001)
+    bounds erfc's absolute error by 1.5e-7, and the exponential's polynomial power adds < 1e-9;
+    1/r from the shared division to round-off."""
+    u = np.linspace(1e-3, 4.5, 20001)
     e = np.exp(-u * u) / np.sqrt(np.pi)
     ref = np.empty((u.size, 4))
     ref[:, 0] = erfc(u)
     ref[:, 1] = ref[:, 0] + 2 * u * e
     ref[:, 2] = ref[:, 1] + 4 / 3 * u ** 3 * e
     ref[:, 3] = ref[:, 2] + 8 / 15 * u ** 5 * e
-    got = np.array([split_factors(x) for x in u])
-    assert np.abs(got - ref).max() < 1.5e-7
+    got = np.array([split_terms(x * x, 1.0) for x in u])
+    assert np.abs(got[:, 1:] - ref).max() < 1.5e-7
+    assert np.abs(got[:, 0] * u - 1.0).max() < 1e-15
 
 
 @pytest.mark.parametrize("h", [0.0, 0.3])
