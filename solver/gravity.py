@@ -216,7 +216,7 @@ def split_terms(r2, inv2rs):
     a libm exp does not): erfc by Abramowitz & Stegun 7.1.26, t P(t) e with t = 1/(1 + p u),
     absolute error 1.4e-7 (tested), and exp(-u^2) as the 32nd power of a degree-7 polynomial
     at -u^2/32 (_EXP7); one division gives both 1/r and t: q = 1/(r (1 + p u)), 1/r = q (1 + p u),
-    t = q r (a division and a square root are most of a lane's cost: benchmarks/GRAVITY.md,
+    t = q r (the divisions and the exponential were most of a lane's cost: benchmarks/GRAVITY.md,
     "Where a walk's time goes now"). u is clamped at 4.5, where f3 < 1e-6 (no interaction
     reaches it: CUTOFF / 2 = 3.25)."""
     r = np.sqrt(r2)
