@@ -10,7 +10,7 @@ import pytest
 from scipy.special import erf, erfc
 
 from solver.gravity import (GravityTree, _short_pair, direct_summation, long_range_pair,
-                            spline_pair, split_terms)
+                            _EXP7, spline_pair, split_terms)
 from solver.pm import MeshGravity
 from solver.setups import resolve
 from solver.units import COSMO
@@ -32,6 +32,9 @@ def test_split_terms_against_scipy():
     got = np.array([split_terms(x * x, 1.0) for x in u])
     assert np.abs(got[:, 1:] - ref).max() < 1.5e-7
     assert np.abs(got[:, 0] * u - 1.0).max() < 1e-15
+    # the exponential alone: the 32nd power of _EXP7's polynomial at -u^2/32
+    e32 = np.polynomial.polynomial.polyval(-u * u / 32, _EXP7) ** 32
+    assert np.abs(e32 / np.exp(-u * u) - 1.0).max() < 1e-9
 
 
 @pytest.mark.parametrize("h", [0.0, 0.3])
