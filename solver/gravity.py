@@ -72,6 +72,7 @@ import math
 import numba
 import numpy as np
 from numba import njit, prange
+from numba.cpython.unsafe.numbers import trailing_zeros  # LLVM's cttz (numba's own intrinsic)
 
 from .tree import STACK, build_nodes, morton_keys, multipoles, refit
 
@@ -142,14 +143,12 @@ def _relative_nodes(node_lo, node_hi, node_mass, order, err2, ctr, half):
 
 
 @njit(cache=True, inline="always")
-def _box_gap2(node_lo, node_hi, nd, x, y, z):
-    """Squared distance from (x, y, z) to the box of node nd (0 inside it)."""
-    d = max(node_lo[nd, 0] - x, x - node_hi[nd, 0], 0.0)
-    g2 = d * d
-    d = max(node_lo[nd, 1] - y, y - node_hi[nd, 1], 0.0)
-    g2 += d * d
-    d = max(node_lo[nd, 2] - z, z - node_hi[nd, 2], 0.0)
-    return g2 + d * d
+def _box_gap2(lx, ly, lz, ux, uy, uz, x, y, z):
+    """Squared distance from (x, y, z) to the box [lx, ux] x [ly, uy] x [lz, uz] (0 inside)."""
+    gx = max(lx - x, x - ux, 0.0)
+    gy = max(ly - y, y - uy, 0.0)
+    gz = max(lz - z, z - uz, 0.0)
+    return gx * gx + gy * gy + gz * gz
 
 
 @njit(cache=True, inline="always")
@@ -333,21 +332,25 @@ def _gather(msk, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch
     """Compact the lanes of the mask: their positions, softenings, particle indices and
     running sums into the first n entries of the c-arrays (lane[k]: the target of entry k).
     Returns n. The sums are carried, not restarted, so a target adds its terms in the same
-    order and association whatever the others in its group do."""
+    order and association whatever the others in its group do. Only the mask's set bits are
+    visited (trailing_zeros: LLVM's cttz): a test of every lane mispredicted its branch so often
+    that a gather cost 290 ns for a 33-lane group (benchmarks/GRAVITY.md)."""
     n = 0
-    for t in range(gn):
-        if (msk >> t) & 1:
-            lane[n] = t
-            cx[n] = tx[t]
-            cy[n] = ty[t]
-            cz[n] = tz[t]
-            ch[n] = th[t]
-            cself[n] = tself[t]
-            cax[n] = ax[t]
-            cay[n] = ay[t]
-            caz[n] = az[t]
-            cap[n] = ap[t]
-            n += 1
+    m = msk
+    while m != 0:
+        t = trailing_zeros(m)
+        m &= m - 1
+        lane[n] = t
+        cx[n] = tx[t]
+        cy[n] = ty[t]
+        cz[n] = tz[t]
+        ch[n] = th[t]
+        cself[n] = tself[t]
+        cax[n] = ax[t]
+        cay[n] = ay[t]
+        caz[n] = az[t]
+        cap[n] = ap[t]
+        n += 1
     return n
 
 
@@ -485,6 +488,56 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
     _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap)
 
 
+@njit(cache=True, inline="always")
+def _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2, okv):
+    """okv[t]: node nd's box lies within r_cut (rcut2 = r_cut^2) or the softening of target t
+    (the node's values in scalars, so that the loop over the lanes vectorises)."""
+    lx = node_lo[nd, 0]
+    ly = node_lo[nd, 1]
+    lz = node_lo[nd, 2]
+    ux = node_hi[nd, 0]
+    uy = node_hi[nd, 1]
+    uz = node_hi[nd, 2]
+    for t in range(gn):
+        h1 = max(th[t], hn)
+        okv[t] = _box_gap2(lx, ly, lz, ux, uy, uz, tx[t], ty[t], tz[t]) <= max(rcut2, h1 * h1)
+
+
+@njit(cache=True, inline="always")
+def _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi, nd, ml2, hl, npow,
+                r2o, hn, rel, near, okv):
+    """okv[t]: target t accepts node nd (the relative criterion with its safeguard cube if rel,
+    else the geometric radius r2o), and, if ``near``, the gap to the node's box exceeds the
+    softening; called with constant flags and the node's values in scalars, so that the loop
+    over the lanes vectorises."""
+    cx = node_com[nd, 0]
+    cy = node_com[nd, 1]
+    cz = node_com[nd, 2]
+    ox = node_ctr[nd, 0]
+    oy = node_ctr[nd, 1]
+    oz = node_ctr[nd, 2]
+    lx = node_lo[nd, 0]
+    ly = node_lo[nd, 1]
+    lz = node_lo[nd, 2]
+    ux = node_hi[nd, 0]
+    uy = node_hi[nd, 1]
+    uz = node_hi[nd, 2]
+    for t in range(gn):
+        dx = tx[t] - cx
+        dy = ty[t] - cy
+        dz = tz[t] - cz
+        r2 = dx * dx + dy * dy + dz * dz
+        if rel:
+            ok = (ml2 <= tacc[t] * _rpow(r2, npow)) & (
+                (abs(tx[t] - ox) >= hl) | (abs(ty[t] - oy) >= hl) | (abs(tz[t] - oz) >= hl))
+        else:
+            ok = r2 > r2o
+        if near:
+            h1 = max(th[t], hn)
+            ok = ok & (_box_gap2(lx, ly, lz, ux, uy, uz, tx[t], ty[t], tz[t]) > h1 * h1)
+        okv[t] = ok
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node_hi, node_hmax,
                   node_mass, node_com, node_quad, ropen2, quad, G, acc, phi, rel, tacc, node_ml2,
@@ -581,11 +634,9 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 if near2 > max(rcut2, max(hg, hn) ** 2):
                     continue
                 if far2 > rcut2:
+                    _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2, okv)
                     for t in range(gn):
-                        if (msk >> t) & 1:
-                            g2 = _box_gap2(node_lo, node_hi, nd, tx[t], ty[t], tz[t])
-                            if g2 > max(rcut2, max(th[t], hn) ** 2):
-                                msk &= ~(np.int64(1) << t)
+                        msk &= ~(np.int64(not okv[t]) << t)
                     if msk == 0:
                         continue
             r2o = ropen2[nd]
@@ -604,6 +655,8 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
             hh = max(hg, hn)
             rest = msk
             acc_msk = 0
+            ml2 = 0.0
+            hl = 0.0
             if rel:
                 # all accept: the nearest target at the smallest tolerance accepts, and on some
                 # axis the group's box lies outside the safeguard cube; none can: the farthest
@@ -624,24 +677,19 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 rest = 0
                 acc_msk = msk
             elif some_ok:  # per target, in one vectorised pass over the lanes
-                cx = node_com[nd, 0]
-                cy = node_com[nd, 1]
-                cz = node_com[nd, 2]
-                for t in range(gn):
-                    dx = tx[t] - cx
-                    dy = ty[t] - cy
-                    dz = tz[t] - cz
-                    r2 = dx * dx + dy * dy + dz * dz
-                    if rel:
-                        ok = (ml2 <= tacc[a0 + t] * _rpow(r2, npow)) & (
-                            (abs(tx[t] - node_ctr[nd, 0]) >= hl)
-                            | (abs(ty[t] - node_ctr[nd, 1]) >= hl)
-                            | (abs(tz[t] - node_ctr[nd, 2]) >= hl))
-                    else:
-                        ok = r2 > r2o
-                    g2 = _box_gap2(node_lo, node_hi, nd, tx[t], ty[t], tz[t])
-                    h1 = max(th[t], hn)
-                    okv[t] = ok & (g2 > h1 * h1)
+                near = gap2 <= hh * hh  # some pair may be softened: test each target's gap
+                if rel and near:
+                    _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com, node_ctr,
+                                node_lo, node_hi, nd, ml2, hl, npow, r2o, hn, True, True, okv)
+                elif rel:
+                    _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com, node_ctr,
+                                node_lo, node_hi, nd, ml2, hl, npow, r2o, hn, True, False, okv)
+                elif near:
+                    _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi,
+                                nd, ml2, hl, npow, r2o, hn, False, True, okv)
+                else:
+                    _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi,
+                                nd, ml2, hl, npow, r2o, hn, False, False, okv)
                 for t in range(gn):
                     acc_msk |= np.int64(okv[t]) << t
                 acc_msk &= msk
