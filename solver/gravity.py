@@ -489,27 +489,30 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
 
 
 @njit(cache=True, inline="always")
-def _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2, okv):
-    """okv[t]: node nd's box lies within r_cut (rcut2 = r_cut^2) or the softening of target t
-    (the node's values in scalars, so that the loop over the lanes vectorises)."""
+def _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2):
+    """The mask of the targets t within whose r_cut (rcut2 = r_cut^2) or softening node nd's box
+    lies (the node's values in scalars, so that the loop over the lanes vectorises)."""
     lx = node_lo[nd, 0]
     ly = node_lo[nd, 1]
     lz = node_lo[nd, 2]
     ux = node_hi[nd, 0]
     uy = node_hi[nd, 1]
     uz = node_hi[nd, 2]
+    bits = np.int64(0)
     for t in range(gn):
         h1 = max(th[t], hn)
-        okv[t] = _box_gap2(lx, ly, lz, ux, uy, uz, tx[t], ty[t], tz[t]) <= max(rcut2, h1 * h1)
+        ok = _box_gap2(lx, ly, lz, ux, uy, uz, tx[t], ty[t], tz[t]) <= max(rcut2, h1 * h1)
+        bits |= np.int64(ok) << t
+    return bits
 
 
 @njit(cache=True, inline="always")
 def _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi, nd, ml2, hl, npow,
-                r2o, hn, rel, near, okv):
-    """okv[t]: target t accepts node nd (the relative criterion with its safeguard cube if rel,
-    else the geometric radius r2o), and, if ``near``, the gap to the node's box exceeds the
-    softening; called with constant flags and the node's values in scalars, so that the loop
-    over the lanes vectorises."""
+                r2o, hn, rel, near):
+    """The mask of the targets t that accept node nd (the relative criterion with its safeguard
+    cube if rel, else the geometric radius r2o) and, if ``near``, whose gap to the node's box
+    exceeds the softening; called with constant flags and the node's values in scalars, so that
+    the loop over the lanes vectorises."""
     cx = node_com[nd, 0]
     cy = node_com[nd, 1]
     cz = node_com[nd, 2]
@@ -522,6 +525,7 @@ def _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi, 
     ux = node_hi[nd, 0]
     uy = node_hi[nd, 1]
     uz = node_hi[nd, 2]
+    bits = np.int64(0)
     for t in range(gn):
         dx = tx[t] - cx
         dy = ty[t] - cy
@@ -535,7 +539,8 @@ def _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi, 
         if near:
             h1 = max(th[t], hn)
             ok = ok & (_box_gap2(lx, ly, lz, ux, uy, uz, tx[t], ty[t], tz[t]) > h1 * h1)
-        okv[t] = ok
+        bits |= np.int64(ok) << t
+    return bits
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -581,7 +586,6 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
         soft = np.empty(gn, np.bool_)
         work = np.empty((8, gn))  # the compacted lanes (_gather)
         iwork = np.empty((2, gn), np.int64)
-        okv = np.empty(gn, np.bool_)
         blo = np.empty(3)
         bhi = np.empty(3)
         hg = 0.0
@@ -634,9 +638,7 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 if near2 > max(rcut2, max(hg, hn) ** 2):
                     continue
                 if far2 > rcut2:
-                    _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2, okv)
-                    for t in range(gn):
-                        msk &= ~(np.int64(not okv[t]) << t)
+                    msk &= _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2)
                     if msk == 0:
                         continue
             r2o = ropen2[nd]
@@ -679,19 +681,19 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
             elif some_ok:  # per target, in one vectorised pass over the lanes
                 near = gap2 <= hh * hh  # some pair may be softened: test each target's gap
                 if rel and near:
-                    _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com, node_ctr,
-                                node_lo, node_hi, nd, ml2, hl, npow, r2o, hn, True, True, okv)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com,
+                                          node_ctr, node_lo, node_hi, nd, ml2, hl, npow, r2o, hn,
+                                          True, True)
                 elif rel:
-                    _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com, node_ctr,
-                                node_lo, node_hi, nd, ml2, hl, npow, r2o, hn, True, False, okv)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com,
+                                          node_ctr, node_lo, node_hi, nd, ml2, hl, npow, r2o, hn,
+                                          True, False)
                 elif near:
-                    _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi,
-                                nd, ml2, hl, npow, r2o, hn, False, True, okv)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo,
+                                          node_hi, nd, ml2, hl, npow, r2o, hn, False, True)
                 else:
-                    _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi,
-                                nd, ml2, hl, npow, r2o, hn, False, False, okv)
-                for t in range(gn):
-                    acc_msk |= np.int64(okv[t]) << t
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo,
+                                          node_hi, nd, ml2, hl, npow, r2o, hn, False, False)
                 acc_msk &= msk
                 rest = msk & ~acc_msk
             if acc_msk != 0:
