@@ -489,15 +489,11 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
 
 
 @njit(cache=True, inline="always")
-def _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2):
-    """The mask of the targets t within whose r_cut (rcut2 = r_cut^2) or softening node nd's box
-    lies (the node's values in scalars, so that the loop over the lanes vectorises)."""
-    lx = node_lo[nd, 0]
-    ly = node_lo[nd, 1]
-    lz = node_lo[nd, 2]
-    ux = node_hi[nd, 0]
-    uy = node_hi[nd, 1]
-    uz = node_hi[nd, 2]
+def _lane_reach(gn, tx, ty, tz, th, box, hn, rcut2):
+    """The mask of the targets t within whose r_cut (rcut2 = r_cut^2) or softening the node's
+    box (lx, ly, lz, ux, uy, uz) lies (the node's values in scalars, so that the loop over the
+    lanes vectorises)."""
+    lx, ly, lz, ux, uy, uz = box
     bits = np.int64(0)
     for t in range(gn):
         h1 = max(th[t], hn)
@@ -507,24 +503,14 @@ def _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2):
 
 
 @njit(cache=True, inline="always")
-def _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo, node_hi, nd, ml2, hl, npow,
-                r2o, hn, rel, near):
-    """The mask of the targets t that accept node nd (the relative criterion with its safeguard
-    cube if rel, else the geometric radius r2o) and, if ``near``, whose gap to the node's box
-    exceeds the softening; called with constant flags and the node's values in scalars, so that
-    the loop over the lanes vectorises."""
-    cx = node_com[nd, 0]
-    cy = node_com[nd, 1]
-    cz = node_com[nd, 2]
-    ox = node_ctr[nd, 0]
-    oy = node_ctr[nd, 1]
-    oz = node_ctr[nd, 2]
-    lx = node_lo[nd, 0]
-    ly = node_lo[nd, 1]
-    lz = node_lo[nd, 2]
-    ux = node_hi[nd, 0]
-    uy = node_hi[nd, 1]
-    uz = node_hi[nd, 2]
+def _lane_tests(gn, tx, ty, tz, th, tacc, centres, box, ml2, hl, npow, r2o, hn, rel, near):
+    """The mask of the targets t that accept a node (centre of mass and box centre ``centres``,
+    ``box`` its bounds: the relative criterion with its safeguard cube if rel, else the geometric
+    radius r2o) and, if ``near``, whose gap to the node's box exceeds the softening; called with
+    constant flags and the node's values in scalars, so that the loop over the lanes
+    vectorises."""
+    cx, cy, cz, ox, oy, oz = centres
+    lx, ly, lz, ux, uy, uz = box
     bits = np.int64(0)
     for t in range(gn):
         dx = tx[t] - cx
@@ -638,7 +624,9 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 if near2 > max(rcut2, max(hg, hn) ** 2):
                     continue
                 if far2 > rcut2:
-                    msk &= _lane_reach(gn, tx, ty, tz, th, node_lo, node_hi, nd, hn, rcut2)
+                    box = (node_lo[nd, 0], node_lo[nd, 1], node_lo[nd, 2], node_hi[nd, 0],
+                           node_hi[nd, 1], node_hi[nd, 2])
+                    msk &= _lane_reach(gn, tx, ty, tz, th, box, hn, rcut2)
                     if msk == 0:
                         continue
             r2o = ropen2[nd]
@@ -680,20 +668,23 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 acc_msk = msk
             elif some_ok:  # per target, in one vectorised pass over the lanes
                 near = gap2 <= hh * hh  # some pair may be softened: test each target's gap
+                box = (node_lo[nd, 0], node_lo[nd, 1], node_lo[nd, 2], node_hi[nd, 0],
+                       node_hi[nd, 1], node_hi[nd, 2])
+                centres = (node_com[nd, 0], node_com[nd, 1], node_com[nd, 2], node_ctr[nd, 0],
+                           node_ctr[nd, 1], node_ctr[nd, 2])
+                ta = tacc[a0:a0 + gn] if rel else tacc
                 if rel and near:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com,
-                                          node_ctr, node_lo, node_hi, nd, ml2, hl, npow, r2o, hn,
-                                          True, True)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                                          r2o, hn, True, True)
                 elif rel:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc[a0:a0 + gn], node_com,
-                                          node_ctr, node_lo, node_hi, nd, ml2, hl, npow, r2o, hn,
-                                          True, False)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                                          r2o, hn, True, False)
                 elif near:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo,
-                                          node_hi, nd, ml2, hl, npow, r2o, hn, False, True)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                                          r2o, hn, False, True)
                 else:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, tacc, node_com, node_ctr, node_lo,
-                                          node_hi, nd, ml2, hl, npow, r2o, hn, False, False)
+                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                                          r2o, hn, False, False)
                 acc_msk &= msk
                 rest = msk & ~acc_msk
             if acc_msk != 0:
