@@ -334,7 +334,7 @@ def _gather(msk, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch
     Returns n. The sums are carried, not restarted, so a target adds its terms in the same
     order and association whatever the others in its group do. Only the mask's set bits are
     visited (trailing_zeros: LLVM's cttz): a test of every lane mispredicted its branch so often
-    that a gather cost 290 ns for a 33-lane group (benchmarks/GRAVITY.md)."""
+    that a gather and scatter cost 286 ns for a 33-lane group (now 107) (benchmarks/GRAVITY.md)."""
     n = 0
     m = msk
     while m != 0:
