@@ -20,7 +20,10 @@ across. CPU time counts every thread (process_time). The projection multiplies, 
     the fitted cost at the run's particle number.
 Beside each projection: the CPU per update the laptop run itself took (its benchmark.tsv), a
 check of the sphere's figure on the clustered matter of a whole run (the code version of the
-laptop run, which may be older than the sphere's).
+laptop run, which may be older than the sphere's), and the CPU-hours at that cost. A resumed
+run's benchmark.tsv covers only its last job: its CPU time is divided by the updates made after
+that job started (diagnostics.csv's wall_seconds, cumulative over resumes). The high entry takes
+the first finished of the Cleaned and PM05 cleaned runs.
 """
 import argparse
 import json
@@ -69,13 +72,17 @@ def updates_per_particle(path):
 
 def measured_cost(path):
     """CPU microseconds per particle update of a finished laptop run (Snakemake's
-    benchmark.tsv cpu_time over its updates), or None: the check of the sphere's figure on the
-    clustered matter the projection is for."""
+    benchmark.tsv: the cpu_time of its last job, over the updates made since that job started),
+    or None: the check of the sphere's figure on the clustered matter the projection is for."""
     bench, diag = path / "benchmark.tsv", path / "diagnostics.csv"
     if not (bench.exists() and diag.exists()):
         return None
-    cpu = pd.read_csv(bench, sep="\t")["cpu_time"].iloc[-1]
-    return 1e6 * cpu / pd.read_csv(diag)["n_updates"].iloc[-1]
+    job = pd.read_csv(bench, sep="\t").iloc[-1]
+    d = pd.read_csv(diag)
+    start = d["wall_seconds"].iloc[-1] - job["s"]  # wall_seconds: cumulative over resumes
+    before = d["n_updates"][d["wall_seconds"] <= start]
+    updates = d["n_updates"].iloc[-1] - (before.iloc[-1] if len(before) else 0)
+    return 1e6 * job["cpu_time"] / updates
 
 
 def paper_particles():
@@ -112,7 +119,9 @@ def main():
         b, a0 = 0.0, points[-1][1]
     runs = {"parent": (LAPTOP / "ics/parent/run", 0),
             "standard": (LAPTOP / "cosmo/standard/cleaned", 1),
-            "high": (LAPTOP / "cosmo/high/cleaned", 2)}
+            "high": (next((p for p in (LAPTOP / "cosmo/high/cleaned",
+                                       LAPTOP / "cosmo/high/pm05_cleaned")
+                           if (p / "final.h5").exists()), LAPTOP / "cosmo/high/cleaned"), 2)}
     numbers = paper_particles()
     print(f"fit: {a0:.2f} + {b:.2f} ln N us; paper-scale projection:")
     for name, (path, k) in runs.items():
@@ -123,7 +132,8 @@ def main():
         us = a0 + b * np.log(numbers[k])
         hours = numbers[k] * upp * us * 1e-6 / 3600
         seen = measured_cost(path)
-        seen = "" if seen is None else f"  (the laptop run: {seen:.1f} us/update)"
+        seen = "" if seen is None else (f"  ({path.relative_to(LAPTOP)}: {seen:.1f} us/update, "
+                                        f"{hours * seen / us:.0f} CPU-hours at that cost)")
         print(f"  {name:8s} N = {numbers[k]:.3g}  {upp:6.0f} updates/particle (laptop)  "
               f"{us:5.1f} us/update  {hours:8.0f} CPU-hours{seen}")
 
