@@ -115,6 +115,7 @@ def measure(files):
             prof = pd.read_csv(files[f"profiles_{s}"])
             m[f"std.{s}.B_centre"] = _central(prof, "B_gauss")
             m[f"std.{s}.eta_r200"] = _within_r200(prof, "eta_cm2_s")
+            m[f"std.{s}.alpha_B_r200"] = _within_r200(prof, "alpha_B")
     for s in ("cleaned", "pm05_cleaned"):
         if f"high_slices_{s}" in files:
             with h5py.File(files[f"high_slices_{s}"], "r") as f:
@@ -125,6 +126,7 @@ def measure(files):
             prof = pd.read_csv(files[f"high_profiles_{s}"])
             m[f"high.{s}.B_centre"] = _central(prof, "B_gauss")
             m[f"high.{s}.eta_r200"] = _within_r200(prof, "eta_cm2_s")
+            m[f"high.{s}.alpha_B_r200"] = _within_r200(prof, "alpha_B")
     if "emission_maps" in files:
         with h5py.File(files["emission_maps"], "r") as f:
             m["emission.L_X500"] = float(f.attrs["L_X500_erg_s"])
@@ -302,9 +304,12 @@ def _high(card, m):
                  abs(off) <= ORDER_DEX, f"{_fmt(off, 2)} dex from {value:.2g} G",
                  absolute=True, values=[b])
     r = _dex(_get(m, "high.pm05_cleaned.eta_r200"), _get(m, "std.pm05_cleaned.eta_r200"))
+    a = _dex(_get(m, "high.pm05_cleaned.alpha_B_r200"), _get(m, "std.pm05_cleaned.alpha_B_r200"))
     card.add("4.2", "PM05's resistivity rises ~10x from standard to high resolution (PM05 "
                     "cleaned, mean eta within r200)", "~10x", f"{_fmt(10 ** r, 2)}x",
-             abs(r - 1.0) <= ORDER_DEX, f"the ratio is {_fmt(10 ** r, 2)}", values=[r])
+             abs(r - 1.0) <= ORDER_DEX,
+             f"the ratio is {_fmt(10 ** r, 2)}, alpha_B's {_fmt(10 ** a, 2)} (eta ~ alpha_B "
+             f"v_sig r_ij / 2: the rest is the signal speed and the smaller h)", values=[r])
 
 
 def _emission(card, m):
