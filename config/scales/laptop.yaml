@@ -77,6 +77,10 @@ idealized:
 # ends at M200 = 1.36e14 (-9.4%, inside the 10% but near its edge), r200 = 1041 kpc, centre
 # within 50 kpc of before, no low-resolution particle within 5 r200; the standard zoom has
 # 38,912 gas particles (95,872 in all); the ICs stage took 40.5 min.
+# Remeasured on the code of 2026-12-21 (a00aa52; alone on 2 threads, benchmarks/GRAVITY.md,
+# "Issue 12's run from its baseline to now"): selection run 638 s wall, 1,195 s CPU, the same
+# three candidates (candidate 0: 1.384e14, 40 kpc from before, masks within 2 cells); check
+# 184 s wall, M200 1.39e14.
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 6, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
@@ -111,7 +115,10 @@ zoom:
 # TP13 cleaned 1,157 / 2,178, 1.371e14 (-8.6%); each 6.04e7 updates, centres 77-129 kpc from the
 # check's, no low-resolution particle within 5 r200: all six within 10%, spread 1.2%. Before
 # the single gravity evaluation per synchronisation point, which took 34-40% off the CPU of
-# the runs measured with it (benchmarks/GRAVITY.md)
+# the runs measured with it (benchmarks/GRAVITY.md). Remeasured on the code of 2026-12-21
+# (a00aa52, alone on 2 threads): the Standard scheme's run 606 s wall, 1,156 s CPU, 6.03e7
+# updates, M200 1.379e14 (34 kpc from before); high Cleaned (ccc910b, the same walk) 5.43e8
+# updates, 7,834 s wall alone, 14,178 s CPU, M200 1.304e14.
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
