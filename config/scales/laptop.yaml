@@ -80,7 +80,7 @@ idealized:
 # Remeasured on the code of 2026-12-21 (a00aa52; alone on 2 threads, benchmarks/GRAVITY.md,
 # "Issue 12's run from its baseline to now"): selection run 638 s wall, 1,195 s CPU, the same
 # three candidates (candidate 0: 1.384e14, 40 kpc from before, masks within 2 cells); check
-# 184 s wall, M200 1.39e14.
+# 184-208 s wall (385 s CPU), M200 1.39e14.
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 6, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
