@@ -14,18 +14,22 @@ gravity multipoles later; and the walk has to run inside numba-parallel loops.
 
 Periodic boxes use the minimum image; search radii must stay below half the box.
 
-Neighbour search (``Tree.neighbours``): the targets that share a leaf walk the tree once, for
-their bounding box (``_group_leaves``), and each then scans only the leaves that walk found
-(``_scan_leaves``, with the same per-leaf test as a walk of its own, so the lists are the ones a
-walk per target gives, in the same order). Node data are packed one cache line per node
-(``pack_nodes``). On the 3D Orszag-Tang slab (78 list entries per particle) this took the lists
-from 3.3 to 1.6-2.0 us per particle on 2 threads (benchmarks/SPH.md); a leaf of 12 particles
-is the fastest of 6, 8, 12, 16 and 24 there.
+Neighbour search (``Tree.neighbours``): the targets inside one group node (the highest node of at
+most GROUP_SIZE = 96 particles) walk the tree once, for their bounding box (``_group_leaves``);
+the particles of the leaves found are copied once into contiguous buffers (``_gather``), and each
+target then scans those, skipping a leaf by the same test as a walk of its own (``_scan``), so
+the lists are the ones a walk per target gives, in the same order. Node data are packed one cache
+line per node (``pack_nodes``). A leaf of 12 particles was the fastest of 6-24 on the 3D
+Orszag-Tang slab. Groups of 96 rather than one leaf, the gathered candidates and a plain gap test
+per leaf took the lists from 2.6 to 1.25 us per particle on a 3D glass (75 entries) and from 4.0
+to 2.4 us on the gas of the laptop high-resolution cluster at z = 0 (106 entries), 2 threads
+(benchmarks/SPH.md).
 """
 import numpy as np
 from numba import njit, prange
 
 LEAF_SIZE = 12
+GROUP_SIZE = 96  # particles at most in the node whose targets share a walk
 CHUNK = 128  # targets per parallel work item
 STACK = 256
 
@@ -219,112 +223,188 @@ def _group_leaves(lo, hi, rg, nodes, size, periodic, stack, leaves):
     return leaves, n
 
 
-@njit(cache=True)
-def _scan_leaves(i, pos, radius, leaves, nleaves, start, end, nodes, size, periodic, out, offset,
-                 limit):
-    """Count all j != i with r_ij < max(R_i, R_j) in the given leaves, storing the first
-    ``limit`` at out[offset:]. A leaf is skipped by the same test as in a walk of its own, so
-    the list equals the walk's, in the same order. The periodic image is chosen once per leaf
-    (the leaf centre's nearest image of x_i), exact wherever the leaf's half width plus the
-    search radius stays below half the box; elsewhere each pair takes its own minimum image."""
+@njit(cache=True, inline="always")
+def _gather(lo, hi, rg, leaves, nleaves, pos, radius, start, end, nodes, size, periodic, seg,
+            whole, box, shift, bx, by, bz, br, bj):
+    """The candidates of a group, copied leaf after leaf into bx, by, bz, br, bj (positions,
+    radii, indices; seg[a] is where leaf a starts, box[a] its (lo, hi)). Where periodic, a
+    leaf's positions and box move to their image nearest the group's box, exact where the half
+    widths of the two boxes plus the search radius stay below half the box; a leaf for which
+    they do not keeps its positions and is flagged (whole[a] = False) for a minimum image per
+    pair."""
+    m = 0
+    for a in range(nleaves):
+        nd = leaves[a]
+        seg[a] = m
+        rr = max(rg, nodes[nd, 6])
+        whole[a] = True
+        for k in range(3):
+            shift[k] = 0.0
+            if periodic[k]:
+                lo_l = nodes[nd, k]
+                hi_l = nodes[nd, 3 + k]
+                if 0.5 * (hi[k] - lo[k] + hi_l - lo_l) + rr >= 0.5 * size[k]:
+                    whole[a] = False
+                d = 0.5 * (lo[k] + hi[k] - lo_l - hi_l)  # group centre - leaf centre
+                shift[k] = d - min_image(d, size[k], True)  # a multiple of the box size
+        if not whole[a]:
+            shift[:] = 0.0
+        for k in range(3):
+            box[a, k] = nodes[nd, k] + shift[k]
+            box[a, 3 + k] = nodes[nd, 3 + k] + shift[k]
+        for j in range(start[nd], end[nd]):
+            bx[m] = pos[j, 0] + shift[0]
+            by[m] = pos[j, 1] + shift[1]
+            bz[m] = pos[j, 2] + shift[2]
+            br[m] = radius[j]
+            bj[m] = j
+            m += 1
+    seg[nleaves] = m
+
+
+@njit(cache=True, inline="always")
+def _scan(i, pos, radius, leaves, nleaves, seg, whole, box, bx, by, bz, br, bj, nodes, size,
+          periodic, found):
+    """Count all j != i with r_ij < max(R_i, R_j) among a group's candidates, storing them in
+    found[:count]. A leaf is skipped by the same test as in a walk of its own, so the list
+    equals the walk's, in the same order; for a leaf moved to the group's image the test is
+    the plain gap to its moved box (the minimum-image gap of ``_gap2``, with a branch per
+    axis, cost a third of the search). The test within a leaf is branch-free (each candidate
+    is stored, the count advances only for a neighbour): a mispredicted branch per neighbour
+    cost more than the stores."""
     ri = radius[i]
+    x0, x1, x2 = pos[i, 0], pos[i, 1], pos[i, 2]
     n = 0
     for a in range(nleaves):
         nd = leaves[a]
         rr = max(ri, nodes[nd, 6])
-        if _gap2(pos[i, 0], pos[i, 1], pos[i, 2], nodes, nd, size, periodic) >= rr * rr:
-            continue
-        per_pair = False
-        x0, x1, x2 = pos[i, 0], pos[i, 1], pos[i, 2]
-        for k in range(3):
-            if periodic[k]:
-                lo = nodes[nd, k]
-                hi = nodes[nd, 3 + k]
-                if 0.5 * (hi - lo) + rr >= 0.5 * size[k]:
-                    per_pair = True
-                c = 0.5 * (lo + hi)
-                xk = c + min_image(pos[i, k] - c, size[k], True)
-                if k == 0:
-                    x0 = xk
-                elif k == 1:
-                    x1 = xk
-                else:
-                    x2 = xk
-        for j in range(start[nd], end[nd]):
-            if per_pair:
-                r2 = 0.0
-                for k in range(3):
-                    dx = min_image(pos[i, k] - pos[j, k], size[k], periodic[k])
-                    r2 += dx * dx
-            else:
-                d0 = x0 - pos[j, 0]
-                d1 = x1 - pos[j, 1]
-                d2 = x2 - pos[j, 2]
-                r2 = d0 * d0 + d1 * d1 + d2 * d2
-            rj = max(ri, radius[j])
-            if r2 < rj * rj and j != i:
-                if n < limit:
-                    out[offset + n] = j
-                n += 1
+        if whole[a]:
+            d2 = 0.0
+            for k in range(3):
+                x = x0 if k == 0 else (x1 if k == 1 else x2)
+                g = max(box[a, k] - x, x - box[a, 3 + k])
+                if g > 0.0:
+                    d2 += g * g
+            if d2 >= rr * rr:
+                continue
+            for q in range(seg[a], seg[a + 1]):
+                d0 = x0 - bx[q]
+                d1 = x1 - by[q]
+                d2 = x2 - bz[q]
+                rj = max(ri, br[q])
+                found[n] = bj[q]
+                n += (d0 * d0 + d1 * d1 + d2 * d2 < rj * rj) & (bj[q] != i)
+        else:
+            if _gap2(x0, x1, x2, nodes, nd, size, periodic) >= rr * rr:
+                continue
+            for q in range(seg[a], seg[a + 1]):
+                d0 = min_image(x0 - bx[q], size[0], periodic[0])
+                d1 = min_image(x1 - by[q], size[1], periodic[1])
+                d2 = min_image(x2 - bz[q], size[2], periodic[2])
+                rj = max(ri, br[q])
+                found[n] = bj[q]
+                n += (d0 * d0 + d1 * d1 + d2 * d2 < rj * rj) & (bj[q] != i)
     return n
 
 
+@njit(cache=True)
+def _chunk_lists(t, t_end, targets, pos, radius, group_of, start, end, nodes, size, periodic,
+                 out, base, region, offsets, counts):
+    """The lists of targets[t:t_end] into out[base:base + region]; False if they do not fit.
+    The targets that share a group node (consecutive in tree order) walk the tree once, for
+    their bounding box and largest radius, and their candidates are gathered once; each target
+    then scans only those. (A function of its own, not the body of the parallel loop: numba
+    hoists the allocations of a prange body, which the growing buffers here must not share.)"""
+    stack = np.empty(STACK, np.int64)
+    leaves = np.empty(256, np.int64)
+    seg = np.empty(257, np.int64)
+    whole = np.empty(256, np.bool_)
+    box = np.empty((256, 6))
+    cap = 1024
+    bx, by, bz, br = np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap)
+    bj = np.empty(cap, np.int64)
+    found = np.empty(cap, np.int64)
+    lo = np.empty(3)
+    hi = np.empty(3)
+    shift = np.empty(3)
+    used = 0
+    while t < t_end:
+        g1 = t + 1
+        while g1 < t_end and group_of[targets[g1]] == group_of[targets[t]]:
+            g1 += 1
+        lo[:] = np.inf
+        hi[:] = -np.inf
+        rg = 0.0
+        for u in range(t, g1):
+            i = targets[u]
+            for k in range(3):
+                lo[k] = min(lo[k], pos[i, k])
+                hi[k] = max(hi[k], pos[i, k])
+            rg = max(rg, radius[i])
+        leaves, nleaves = _group_leaves(lo, hi, rg, nodes, size, periodic, stack, leaves)
+        if nleaves >= seg.shape[0]:
+            seg = np.empty(leaves.shape[0] + 1, np.int64)
+            whole = np.empty(leaves.shape[0], np.bool_)
+            box = np.empty((leaves.shape[0], 6))
+        m = 0
+        for a in range(nleaves):
+            m += end[leaves[a]] - start[leaves[a]]
+        if m > cap:
+            cap = 2 * m
+            bx, by, bz, br = np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap)
+            bj = np.empty(cap, np.int64)
+            found = np.empty(cap, np.int64)
+        _gather(lo, hi, rg, leaves, nleaves, pos, radius, start, end, nodes, size, periodic,
+                seg, whole, box, shift, bx, by, bz, br, bj)
+        for u in range(t, g1):
+            n = _scan(targets[u], pos, radius, leaves, nleaves, seg, whole, box, bx, by, bz, br,
+                      bj, nodes, size, periodic, found)
+            if n > region - used:
+                return False
+            out[base + used:base + used + n] = found[:n]
+            offsets[u] = base + used
+            counts[u] = n
+            used += n
+        t = g1
+    return True
+
+
 @njit(cache=True, parallel=True)
-def _neighbour_pass(targets, pos, radius, leaf_of, start, end, nodes, size, periodic, region,
+def _neighbour_pass(targets, pos, radius, group_of, start, end, nodes, size, periodic, region,
                     out):
-    """Group walks: the targets of a chunk that share a leaf (consecutive in tree order) walk the
-    tree once, for their bounding box and largest radius; each target then scans only the
-    leaves found. Chunk c writes into out[c*region:(c+1)*region]. Returns offsets, counts and
-    whether each chunk fitted (a chunk that did not is redone with a larger region)."""
+    """The lists of every chunk of CHUNK targets (``_chunk_lists``) in parallel; chunk c writes
+    into out[c*region:(c+1)*region]. Returns offsets, counts and whether each chunk fitted (a
+    chunk that did not is redone with a larger region)."""
     nt = targets.shape[0]
     counts = np.zeros(nt, np.int64)
     offsets = np.zeros(nt, np.int64)
     nchunk = (nt + CHUNK - 1) // CHUNK
     fitted = np.ones(nchunk, np.bool_)
     for c in prange(nchunk):
-        stack = np.empty(STACK, np.int64)
-        leaves = np.empty(256, np.int64)
-        lo = np.empty(3)
-        hi = np.empty(3)
-        base = c * region
-        used = 0
-        t = c * CHUNK
-        t_end = min(nt, (c + 1) * CHUNK)
-        while t < t_end and fitted[c]:
-            g1 = t + 1
-            while g1 < t_end and leaf_of[targets[g1]] == leaf_of[targets[t]]:
-                g1 += 1
-            lo[:] = np.inf
-            hi[:] = -np.inf
-            rg = 0.0
-            for u in range(t, g1):
-                i = targets[u]
-                for k in range(3):
-                    lo[k] = min(lo[k], pos[i, k])
-                    hi[k] = max(hi[k], pos[i, k])
-                rg = max(rg, radius[i])
-            leaves, nleaves = _group_leaves(lo, hi, rg, nodes, size, periodic, stack, leaves)
-            for u in range(t, g1):
-                n = _scan_leaves(targets[u], pos, radius, leaves, nleaves, start, end, nodes,
-                                 size, periodic, out, base + used, region - used)
-                if n > region - used:
-                    fitted[c] = False
-                    break
-                offsets[u] = base + used
-                counts[u] = n
-                used += n
-            t = g1
+        fitted[c] = _chunk_lists(c * CHUNK, min(nt, (c + 1) * CHUNK), targets, pos, radius,
+                                 group_of, start, end, nodes, size, periodic, out, c * region,
+                                 region, offsets, counts)
     return offsets, counts, fitted
 
 
 @njit(cache=True)
-def _leaf_of(start, end, child, n):
-    """The leaf node holding each particle."""
-    leaf = np.empty(n, np.int64)
-    for nd in range(start.shape[0]):
-        if child[nd] < 0:
-            leaf[start[nd]:end[nd]] = nd
-    return leaf
+def _group_of(start, end, child, n, group_size):
+    """The group node of each particle: the highest node of at most group_size particles (or the
+    leaf, if larger) that holds it."""
+    group = np.empty(n, np.int64)
+    stack = np.empty(STACK, np.int64)
+    stack[0] = 0
+    sp = 1
+    while sp > 0:
+        sp -= 1
+        nd = stack[sp]
+        if end[nd] - start[nd] <= group_size or child[nd] < 0:
+            group[start[nd]:end[nd]] = nd
+        else:
+            stack[sp] = child[nd]
+            stack[sp + 1] = child[nd] + 1
+            sp += 2
+    return group
 
 
 class Tree:
@@ -354,7 +434,7 @@ class Tree:
         keys = morton_keys(pos, self.ndim, lo, size)
         order = np.argsort(keys, kind="stable")
         self.start, self.end, self.child = build_nodes(keys[order], LEAF_SIZE)
-        self.leaf_of = _leaf_of(self.start, self.end, self.child, pos.shape[0])
+        self.group_of = _group_of(self.start, self.end, self.child, pos.shape[0], GROUP_SIZE)
         nn = self.start.shape[0]
         self.node_lo = np.empty((nn, 3))
         self.node_hi = np.empty((nn, 3))
@@ -374,16 +454,16 @@ class Tree:
         Returns (offsets, counts, list): the neighbours of targets[t] are
         list[offsets[t]:offsets[t] + counts[t]]. Each chunk of targets owns a region of the list
         sized from the largest mean count seen so far, so one pass suffices; a chunk that
-        overflows makes the pass repeat with larger regions. The targets of one leaf share a
-        walk (``_neighbour_pass``): with ~12 per leaf that removes most of the node visits, and
-        the lists are the same as a walk per target would give.
+        overflows makes the pass repeat with larger regions. The targets of one group node share a
+        walk and its gathered candidates (``_chunk_lists``); the lists are the same as a walk per
+        target would give.
         """
         nchunk = (targets.shape[0] + CHUNK - 1) // CHUNK
         while True:
             region = CHUNK * self.per_target
             out = np.empty(nchunk * region, np.int32)
             offsets, counts, fitted = _neighbour_pass(
-                targets, pos, radius, self.leaf_of, self.start, self.end, self.nodes,
+                targets, pos, radius, self.group_of, self.start, self.end, self.nodes,
                 self.box_size, self.periodic, region, out)
             if fitted.all():
                 return offsets, counts, out
