@@ -138,7 +138,7 @@ class Simulation:
                                           self.gas_updates_since_sort >= 0.25 * s.n_gas)
         if sort:
             order = self.tree.build(s.pos[gas], self.radius)
-            s.reorder(np.concatenate([order, np.arange(s.n_gas, s.n)]))
+            s.reorder(order)
             self.radius = self.radius[order]
             self.steps_since_sort = 0
             self.gas_updates_since_sort = 0.0

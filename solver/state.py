@@ -27,6 +27,16 @@ INT_FIELDS = {"ids": np.int64, "ti_begin": np.int64, "ti_step": np.int64, "timeb
               "frozen": np.bool_}
 
 
+@njit(cache=True, parallel=True)
+def _permute_rows(a, order, out):
+    """out[i] = a[order[i]] for i < len(order), a[i] beyond (rows of 2D views)."""
+    k = order.shape[0]
+    for i in prange(a.shape[0]):
+        src = order[i] if i < k else np.int64(i)  # (i is unsigned in a prange)
+        for c in range(a.shape[1]):
+            out[i, c] = a[src, c]
+
+
 @dataclass
 class Box:
     """Domain: lower corner, edge lengths and periodicity per axis (unused axes: not periodic)."""
@@ -114,8 +124,14 @@ class State:
         return slice(0, self.n_gas)
 
     def reorder(self, order):
+        """Permute the first len(order) particles of every array, a[:k] = a[order] (the gas,
+        after the SPH tree's sort); the rest keep their places. A parallel gather (_permute_rows):
+        numpy's a[order] of every array of the whole state took 13 ms at 75,776 particles and
+        129 ms at 640,640, most of a sort (benchmarks/SPH.md)."""
         for name, a in self.arrays.items():
-            self.arrays[name] = np.ascontiguousarray(a[order])
+            out = np.empty_like(a)
+            _permute_rows(a.reshape(a.shape[0], -1), order, out.reshape(a.shape[0], -1))
+            self.arrays[name] = out
 
     def pressure(self):
         """P = (gamma - 1) rho u of the gas."""

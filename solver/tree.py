@@ -34,13 +34,15 @@ CHUNK = 128  # targets per parallel work item
 STACK = 256
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def morton_keys(pos, ndim, lo, size):
+    """Z-order keys of the positions in the box [lo, lo + size]: the bits of the scaled
+    coordinates interleaved, 63 // ndim bits per axis (at most 52)."""
     n = pos.shape[0]
     bits = min(63 // ndim, 52)
     scale = float(1 << bits)
     keys = np.empty(n, np.int64)
-    for i in range(n):
+    for i in prange(n):
         key = 0
         for k in range(ndim):
             s = (pos[i, k] - lo[k]) / size[k] if size[k] > 0 else 0.0

@@ -152,7 +152,7 @@ def artificial_eta(state, params):
     tree = Tree(box.ndim, box.lo, box.size, box.periodic)
     radius = 2.0 * LIST_PAD * st.h[:n_gas]
     order = tree.build(st.pos[:n_gas], radius)
-    st.reorder(np.concatenate([order, np.arange(n_gas, st.n)]))
+    st.reorder(order)
     radius = radius[order]
     tree.refit(st.pos[:n_gas], radius)
     targets = np.arange(n_gas)
