@@ -117,11 +117,14 @@ class Simulation:
         """The SPH tree over the gas (particles [0, n_gas)); returns whether the gas was
         re-sorted. A Morton re-sort of the gas when many are active, or after REBUILD_EVERY
         steps once the gas updates since the last sort add up to a quarter of the gas; a refit
-        in between. A sort with the reordering of every array costs about as much as N/30
-        particle updates (profiled: 26 ms for the reordering at 1.1e5 particles), so amortised
-        over N/4 updates it adds at most ~13% to an update, where a sort every 8 steps at 1%
-        active would add ~40%. Stops the run if a neighbour radius reaches half a periodic box,
-        where the minimum image would miss a neighbour's second copy."""
+        in between. A sort (Morton keys, argsort, nodes, the gas's arrays reordered) costs about
+        as much as N/17 particle updates (8.5 ms at 75,776 particles in the 2D Orszag-Tang run,
+        at 1.9 us per update; benchmarks/SPH.md): 6% of an all-active step, at most 24% of one
+        with a quarter active, where a sort every 8 steps at 1% active would add ~75%.
+        Refits instead of sorts over 8 all-active steps were no faster: in 100 s of the
+        Orszag-Tang run they saved 10 s of sorts and cost 10 s more in the neighbour lists, as
+        the leaves' boxes grow with the flow. Stops the run if a neighbour radius reaches half
+        a periodic box, where the minimum image would miss a neighbour's second copy."""
         s = self.state
         s.box.wrap(s.pos)
         gas = s.gas
