@@ -74,7 +74,7 @@ import numpy as np
 from numba import njit, prange
 from numba.cpython.unsafe.numbers import trailing_zeros  # LLVM's cttz (numba's own intrinsic)
 
-from .tree import STACK, build_nodes, morton_keys, multipoles, refit
+from .tree import STACK, build_nodes, morton_keys, multipoles, permute_rows, refit
 
 SUPPORT = 2.8     # spline support h = 2.8 eps (eps: Plummer-equivalent softening, GADGET-2)
 THETA = 0.7       # default opening angle (with quadrupoles)
@@ -768,13 +768,14 @@ class GravityTree:
         self.node_ctr = np.empty((nn, 3))
         self.node_half = np.empty(nn)
         self.n = n
+        self.pos = np.empty((n, 3))  # the positions in tree order, refilled by every refit
         self.refit(pos, mass, eps)
 
     def refit(self, pos, mass=None, eps=None):
         """Node boxes and moments for new positions (and masses/softenings if given)."""
         if pos.shape[0] != self.n:
             raise ValueError(f"refit with {pos.shape[0]} particles, tree built for {self.n}")
-        self.pos = np.ascontiguousarray(np.asarray(pos, np.float64)[self.order])
+        permute_rows(np.ascontiguousarray(pos, dtype=np.float64), self.order, self.pos)
         if mass is not None:
             self.mass = np.ascontiguousarray(np.asarray(mass, np.float64)[self.order])
         if eps is not None:

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit, prange
 
+from .tree import permute_rows
+
 FIELDS = {  # name: components (0 = scalar); the evolved and derived per-particle arrays
     "pos": 3, "vel": 3, "vel_pred": 3, "acc": 3,
     "mass": 0, "u": 0, "u_pred": 0, "dudt": 0,
@@ -25,16 +27,6 @@ FIELDS = {  # name: components (0 = scalar); the evolved and derived per-particl
 }
 INT_FIELDS = {"ids": np.int64, "ti_begin": np.int64, "ti_step": np.int64, "timebin": np.int8,
               "frozen": np.bool_}
-
-
-@njit(cache=True, parallel=True)
-def _permute_rows(a, order, out):
-    """out[i] = a[order[i]] for i < len(order), a[i] beyond (rows of 2D views)."""
-    k = order.shape[0]
-    for i in prange(a.shape[0]):
-        src = order[i] if i < k else np.int64(i)  # (i is unsigned in a prange)
-        for c in range(a.shape[1]):
-            out[i, c] = a[src, c]
 
 
 @dataclass
@@ -125,12 +117,12 @@ class State:
 
     def reorder(self, order):
         """Permute the first len(order) particles of every array, a[:k] = a[order] (the gas,
-        after the SPH tree's sort); the rest keep their places. A parallel gather (_permute_rows):
+        after the SPH tree's sort); the rest keep their places. A parallel gather (tree.permute_rows):
         numpy's a[order] of every array of the whole state took 13 ms at 75,776 particles and
         129 ms at 640,640, most of a sort (benchmarks/SPH.md)."""
         for name, a in self.arrays.items():
             out = np.empty_like(a)
-            _permute_rows(a.reshape(a.shape[0], -1), order, out.reshape(a.shape[0], -1))
+            permute_rows(a.reshape(a.shape[0], -1), order, out.reshape(a.shape[0], -1))
             self.arrays[name] = out
 
     def pressure(self):

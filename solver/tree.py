@@ -54,6 +54,19 @@ def morton_keys(pos, ndim, lo, size):
     return keys
 
 
+@njit(cache=True, parallel=True)
+def permute_rows(a, order, out):
+    """out[i] = a[order[i]] for i < len(order), a[i] beyond: rows of 2D views, in parallel, into
+    arrays the caller allocated (numpy's a[order] of (N, 3) rows cost 17 ms at 640,640
+    particles, this 2-3 ms; arrays allocated by numba here made the later neighbour search
+    slower: benchmarks/SPH.md, "The SPH sort")."""
+    k = order.shape[0]
+    for i in prange(a.shape[0]):
+        src = order[i] if i < k else np.int64(i)  # (i is unsigned in a prange)
+        for c in range(a.shape[1]):
+            out[i, c] = a[src, c]
+
+
 @njit(cache=True)
 def _highest_bit(x):
     b = -1
