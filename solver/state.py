@@ -117,9 +117,9 @@ class State:
 
     def reorder(self, order):
         """Permute the first len(order) particles of every array, a[:k] = a[order] (the gas,
-        after the SPH tree's sort); the rest keep their places. A parallel gather (tree.permute_rows):
-        numpy's a[order] of every array of the whole state took 13 ms at 75,776 particles and
-        129 ms at 640,640, most of a sort (benchmarks/SPH.md)."""
+        after the SPH tree's sort); the rest keep their places. A parallel gather
+        (tree.permute_rows): numpy's a[order] of every array of the whole state took 13 ms at
+        75,776 particles and 129 ms at 640,640, most of a sort (benchmarks/SPH.md)."""
         for name, a in self.arrays.items():
             out = np.empty_like(a)
             permute_rows(a.reshape(a.shape[0], -1), order, out.reshape(a.shape[0], -1))

@@ -328,8 +328,9 @@ def _chunk_lists(t, t_end, targets, pos, radius, group_of, start, end, nodes, si
     """The lists of targets[t:t_end] into out[base:base + region]; False if they do not fit.
     The targets that share a group node (consecutive in tree order) walk the tree once, for
     their bounding box and largest radius, and their candidates are gathered once; each target
-    then scans only those. (A function of its own, not the body of the parallel loop: numba
-    hoists the allocations of a prange body, which the growing buffers here must not share.)"""
+    then scans only those. (A function of its own, not the body of the parallel loop: written
+    as that body, with buffers grown in it, its lists overran their buffers; numba may hoist
+    the allocations of a prange body out of the loop.)"""
     stack = np.empty(STACK, np.int64)
     leaves = np.empty(256, np.int64)
     seg = np.empty(257, np.int64)
