@@ -3,6 +3,7 @@
 Each test runs snakemake in a temporary copy of Snakefile, config/, workflow/ and resources/ (the
 reference solutions), so the repo's results/ and .snakemake/ are never touched."""
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -70,6 +71,24 @@ def test_the_dag_ends_with_a_summary(ci):
     assert "figures (PDF and PNG) in results/ci/figures/" in out
     assert "snakemake --report report.html" in out
     assert "Longest jobs (wall time): " in out and "cosmo/" in out
+
+
+def test_dag_report_accounts_for_every_job(ci):
+    """benchmarks/dag_report.py reads the ci run's log: every job the run counted, all finished,
+    every simulation's benchmark in its table, and the span no longer than the jobs' walls."""
+    work = ci.parents[1]
+    log = sorted((work / ".snakemake/log").glob("*.snakemake.log"))[0]  # the fixture's run
+    out = subprocess.run([sys.executable, str(REPO / "benchmarks/dag_report.py"), "--workdir",
+                          str(work), "--scale", "ci", "--log", str(log)],
+                         capture_output=True, text=True, check=True).stdout
+    total = re.findall(r"^(\d+) of (\d+) steps", (ci / "snakemake.out").read_text(), re.M)[-1][1]
+    stages, rest = out.split("\nDAG wall time")
+    span, jobs = re.search(r"\*\*([\d.]+) min .*\*\*; (\d+) jobs$", rest, re.M).groups()
+    assert jobs == total
+    walls = [float(row.split("|")[3]) for row in stages.splitlines()[2:]]  # minutes
+    assert 0 < float(span) <= sum(walls) + 0.05 * len(walls)  # each rounded to 0.1 min
+    for bench in ci.glob("**/benchmark.tsv"):
+        assert f"| {bench.parent.relative_to(ci.parent)} |" in out
 
 
 def test_every_figure_and_table_exists(ci):

@@ -1,0 +1,168 @@
+"""What a run of the DAG cost and what it found: each stage's jobs and time, each simulation's
+wall, CPU and updates, and the halos (the parent's selected one, the DM-only checks, every
+cluster run at z = 0), from the Snakemake logs and the files the jobs wrote.
+
+    python benchmarks/dag_report.py [--workdir .] [--scale laptop] [--log LOG ...]
+
+Job times come from the log's timestamps (1 s resolution; a job's start is the line that
+announces it, its end the "Finished jobid" line), CPU from the `benchmark.tsv` of the jobs that
+write one (the simulations: cpu_time counts every thread). The DAG's wall time is the span from
+the first job's start to the last job's end in each log given (default: the newest log), summed
+over the logs, so a run resumed by a second `snakemake` call adds only its own span.
+`core-min` is a stage's wall time weighted by its jobs' threads: with 2 cores, half of it is
+the stage's share of the span. Markdown tables on stdout, for the notes and benchmarks/*.md.
+"""
+import argparse
+import json
+import re
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
+RULE = re.compile(r"^(?:local)?(?:rule|checkpoint) (\w+):$")
+FINISHED = re.compile(r"^Finished jobid: (\d+)")
+
+
+def parse_log(path):
+    """The jobs of one Snakemake log: jobid -> {rule, start, end, threads, wildcards,
+    benchmark}; end is None for a job the log does not see finish."""
+    jobs, stamp, current = {}, None, None
+    for line in Path(path).read_text().splitlines():
+        line = line.strip()
+        if m := STAMP.match(line):
+            stamp = datetime.strptime(m.group(1), "%a %b %d %H:%M:%S %Y")
+            current = None
+        elif m := RULE.match(line):
+            current = {"rule": m.group(1), "start": stamp, "end": None, "threads": 1,
+                       "wildcards": {}, "benchmark": None}
+        elif m := FINISHED.match(line):
+            if int(m.group(1)) in jobs:
+                jobs[int(m.group(1))]["end"] = stamp
+        elif current is not None and ":" in line:
+            key, value = (s.strip() for s in line.split(":", 1))
+            if key == "jobid":
+                jobs[int(value)] = current
+            elif key == "threads":
+                current["threads"] = int(value)
+            elif key == "benchmark":
+                current["benchmark"] = value
+            elif key == "wildcards":
+                current["wildcards"] = dict(kv.split("=", 1) for kv in value.split(", "))
+    return jobs
+
+
+def stage(job, rule_files):
+    """The stage a job belongs to: the simulations by kind, the other jobs by their rules file."""
+    wc, rule = job["wildcards"], job["rule"]
+    if rule in ("run_cosmo", "run_idealized") and "sigma~" in wc.get("variant", ""):
+        return f"sigma sweep runs: {wc.get('setup', 'cluster')}"
+    if rule == "run_cosmo":
+        return f"cluster runs: {wc['resolution']}"
+    if rule == "run_idealized":
+        return f"idealised runs: {wc['setup']}"
+    return rule_files.get(rule, "Snakefile")
+
+
+def rule_files(workdir):
+    """rule name -> the stem of the workflow/rules/*.smk file that defines it."""
+    names = {}
+    for path in sorted(Path(workdir, "workflow/rules").glob("*.smk")):
+        for m in re.finditer(r"^(?:rule|checkpoint) (\w+):", path.read_text(), re.M):
+            names[m.group(1)] = path.stem
+    return names
+
+
+def job_table(jobs, workdir, files):
+    rows = []
+    for job in jobs:
+        wall = (job["end"] - job["start"]).total_seconds() if job["end"] else np.nan
+        run_wall = cpu = np.nan
+        if job["benchmark"] and Path(workdir, job["benchmark"]).exists():
+            bench = pd.read_csv(Path(workdir, job["benchmark"]), sep="\t").iloc[-1]
+            run_wall, cpu = bench["s"], bench["cpu_time"]
+        rows.append({"stage": stage(job, files), "rule": job["rule"], "wall_s": wall,
+                     "threads": job["threads"], "run_wall_s": run_wall, "cpu_s": cpu,
+                     "benchmark": job["benchmark"]})
+    return pd.DataFrame(rows)
+
+
+def print_stages(table, span_s):
+    print("| stage | jobs | wall min (sum of jobs) | core-min | CPU min (benchmarked) |")
+    print("|---|---|---|---|---|")
+    table = table.assign(core_s=table.wall_s * table.threads)
+    order = table.groupby("stage").core_s.sum().sort_values(ascending=False).index
+    for name, g in ((name, table[table.stage == name]) for name in order):
+        cpu = f"{g.cpu_s.sum() / 60:.1f}" if g.cpu_s.notna().any() else "-"
+        print(f"| {name} | {len(g)} | {g.wall_s.sum() / 60:.1f} | {g.core_s.sum() / 60:.1f} | "
+              f"{cpu} |")
+    unfinished = int(table.wall_s.isna().sum())
+    print(f"\nDAG wall time (span of the logs): **{span_s / 60:.1f} min ({span_s / 3600:.2f} h)**; "
+          f"{len(table)} jobs" + (f", {unfinished} not finished" if unfinished else ""))
+
+
+def print_runs(table, workdir):
+    """Each simulation (its last job, if a log holds several): its benchmark's wall and CPU, its
+    diagnostics' updates."""
+    print("\n| run | threads | wall s | CPU s | updates | wall us per update |")
+    print("|---|---|---|---|---|---|")
+    runs = table[table.benchmark.notna()].drop_duplicates("benchmark", keep="last")
+    for row in runs.itertuples():
+        run = Path(row.benchmark).parent
+        diag = Path(workdir, run, "diagnostics.csv")
+        updates = pd.read_csv(diag)["n_updates"].iloc[-1] if diag.exists() else np.nan
+        print(f"| {run.relative_to(run.parts[0])} | {row.threads} | "
+              + " | ".join("-" if np.isnan(x) else f"{x:{f}}" for x, f in
+                           ((row.run_wall_s, ".0f"), (row.cpu_s, ".0f"), (updates, ".3g"),
+                            (row.run_wall_s / updates * 1e6, ".1f"))) + " |")
+
+
+def print_halos(results):
+    """The parent's selected halo, each DM-only check, and every cluster run at z = 0."""
+    def centre(c):
+        return "(" + ", ".join(f"{x:.0f}" for x in c) + ")"
+    chosen = Path(results, "ics/halo.json")
+    if not chosen.exists():
+        return
+    h = json.loads(chosen.read_text())
+    check = np.asarray(h["zoom_centre_kpc"])
+    print(f"\nParent's selected halo: candidate {h['candidate']}, M200 = {h['m200_msun']:.4g} Msun, "
+          f"{h['n200']} particles within r200 = {h['r200_kpc']:.0f} kpc, centre "
+          f"{centre(h['centre_kpc'])} kpc; masks {h['mask_cells']} cells.")
+    print("\n| run | M200 (Msun) | r200 (kpc) | centre (kpc) | from the check's centre (kpc) |")
+    print("|---|---|---|---|---|")
+    for verdict in sorted(Path(results, "ics").glob("candidate_*/verdict.json")):
+        v = json.loads(verdict.read_text())
+        print(f"| DM-only check, candidate {v['candidate']} ({'qualifies' if v['qualifies'] else v['reason']}) "
+              f"| {v['m200_msun']:.4g} | {v['r200_kpc']:.0f} | {centre(v['centre_kpc'])} | - |")
+    for history in sorted(Path(results, "cosmo").glob("*/*/history.csv")):
+        z0 = pd.read_csv(history).iloc[-1]
+        c = z0[["centre_x_kpc", "centre_y_kpc", "centre_z_kpc"]].to_numpy(float)
+        print(f"| {history.parent.relative_to(results)} (z = {z0.redshift:.2g}) | {z0.m200_msun:.4g} "
+              f"| {z0.r200_kpc:.0f} | {centre(c)} | {np.linalg.norm(c - check):.0f} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workdir", default=".", help="the workflow's directory")
+    ap.add_argument("--scale", default="laptop")
+    ap.add_argument("--log", nargs="*", help="Snakemake logs (default: the newest)")
+    a = ap.parse_args()
+    logs = a.log or sorted(Path(a.workdir, ".snakemake/log").glob("*.snakemake.log"))[-1:]
+    jobs, span = [], 0.0
+    for log in logs:
+        found = list(parse_log(log).values())
+        ends = [j["end"] for j in found if j["end"]]
+        if ends:
+            span += (max(ends) - min(j["start"] for j in found)).total_seconds()
+        jobs += found
+    table = job_table(jobs, a.workdir, rule_files(a.workdir))
+    print_stages(table, span)
+    print_runs(table, a.workdir)
+    print_halos(Path(a.workdir, "results", a.scale))
+
+
+if __name__ == "__main__":
+    main()
