@@ -128,20 +128,22 @@ def print_halos(results):
         return
     h = json.loads(chosen.read_text())
     check = np.asarray(h["zoom_centre_kpc"])
-    print(f"\nParent's selected halo: candidate {h['candidate']}, M200 = {h['m200_msun']:.4g} Msun, "
-          f"{h['n200']} particles within r200 = {h['r200_kpc']:.0f} kpc, centre "
+    print(f"\nParent's selected halo: candidate {h['candidate']}, M200 = {h['m200_msun']:.4g} "
+          f"Msun, {h['n200']} particles within r200 = {h['r200_kpc']:.0f} kpc, centre "
           f"{centre(h['centre_kpc'])} kpc; masks {h['mask_cells']} cells.")
     print("\n| run | M200 (Msun) | r200 (kpc) | centre (kpc) | from the check's centre (kpc) |")
     print("|---|---|---|---|---|")
     for verdict in sorted(Path(results, "ics").glob("candidate_*/verdict.json")):
         v = json.loads(verdict.read_text())
-        print(f"| DM-only check, candidate {v['candidate']} ({'qualifies' if v['qualifies'] else v['reason']}) "
-              f"| {v['m200_msun']:.4g} | {v['r200_kpc']:.0f} | {centre(v['centre_kpc'])} | - |")
+        status = "qualifies" if v["qualifies"] else v["reason"]
+        print(f"| DM-only check, candidate {v['candidate']} ({status}) | {v['m200_msun']:.4g} | "
+              f"{v['r200_kpc']:.0f} | {centre(v['centre_kpc'])} | - |")
     for history in sorted(Path(results, "cosmo").glob("*/*/history.csv")):
         z0 = pd.read_csv(history).iloc[-1]
         c = z0[["centre_x_kpc", "centre_y_kpc", "centre_z_kpc"]].to_numpy(float)
-        print(f"| {history.parent.relative_to(results)} (z = {z0.redshift:.2g}) | {z0.m200_msun:.4g} "
-              f"| {z0.r200_kpc:.0f} | {centre(c)} | {np.linalg.norm(c - check):.0f} |")
+        print(f"| {history.parent.relative_to(results)} (z = {z0.redshift:.2g}) | "
+              f"{z0.m200_msun:.4g} | {z0.r200_kpc:.0f} | {centre(c)} | "
+              f"{np.linalg.norm(c - check):.0f} |")
 
 
 def main():
