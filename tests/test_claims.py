@@ -36,7 +36,7 @@ def paper_like():
     m.update({"std.pm05_cleaned.eta_r200": 6.4e27, "std.constant.eta_r200": 6.4e27,
               "std.tp13_cleaned.eta_r200": 6.4e28, "std.standard.eta_r200": 3.2e28,
               "std.control.eta_r200": 0.0, "std.cleaned.eta_r200": 0.0,
-              "std.gas_mass": 1.28e8})
+              "std.gas_mass": 1.26e8, "high.gas_mass": 1.6e7})
     for s in ("cleaned", "pm05_cleaned"):
         m[f"high.{s}.m200"] = 1.51e14
         m[f"high.{s}.centre"] = np.array([50.0, 0.0, 0.0])
@@ -125,6 +125,20 @@ def test_absolute_amplitudes_need_the_papers_cluster():
     assert row(card, "order of magnitude more resistivity")["verdict"] == claims.HOLDS
     mass = row(card, "cluster of M200 = 1.51e14")
     assert mass["verdict"] == claims.FAILS and "within 10%" in mass["reason"]
+
+
+def test_a_failing_cluster_claim_names_its_own_runs_resolution():
+    """The reason of a claim that does not hold gives the M200 and gas particle mass of the
+    runs it is about, beside the paper's particle mass at that resolution (secs 4, 4.2)."""
+    m = paper_like()
+    m.update({"std.gas_mass": 8.1e9, "high.gas_mass": 1.0e9, "std.control.divb": 0.2,
+              "high.cleaned.B_centre": 1.5e-7, "high.cleaned.m200": 1.3e14,
+              "high.pm05_cleaned.m200": 1.4e14})
+    card = verdicts(m)
+    std = row(card, "Control's divergence")["reason"]
+    assert "M200 = 1.51e+14 Msun, gas particles 8.1e+09 Msun (paper 1.3e+08)" in std
+    high = row(card, "a centre of 1.5 uG")["reason"]
+    assert "M200 = 1.35e+14 Msun, gas particles 1e+09 Msun (paper 1.6e+07)" in high
 
 
 def test_a_missing_run_is_not_a_verdict():

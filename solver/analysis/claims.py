@@ -47,7 +47,7 @@ SAME_CLUSTER_CENTRE = 0.1  # r200
 DISTURBED = 0.05  # |rho/rho0 - 1| above which a blast particle counts as disturbed
 BLAST_RHO0 = 1.0  # solver/setups/blast.py
 CENTRAL = 0.1  # r200: the "central" field is the mean over the profile bins inside it
-PAPER_GAS_MASS = 1.6e7 * 8  # Msun: the paper's standard resolution (sec. 4.2: high 1.6e7, 8x)
+PAPER_GAS_MASS = {"std": 1.26e8, "high": 1.6e7}  # Msun, the paper's gas particles (secs 4, 4.2)
 IDEALISED = ("standard", "pm05_cleaned", "tp13_cleaned")
 CLEANED = ("pm05_cleaned", "tp13_cleaned")
 CLUSTER = ("standard", "control", "constant", "cleaned", "pm05_cleaned", "tp13_cleaned")
@@ -90,7 +90,8 @@ def measure(files):
     with cleaning_speed signal for the cleaned schemes), st1b_{scheme}
     (shocktube_1b_profile.csv), history_{scheme}, profiles_{scheme} (standard cluster runs),
     high_slices_{scheme}, high_profiles_{scheme} (high runs), emission_maps, emission_fits
-    (the high Cleaned run) and gas_mass_from (a standard cluster snapshot)."""
+    (the high Cleaned run), gas_mass_standard and gas_mass_high (a cluster snapshot of each
+    resolution)."""
     m = {}
     for test, disturbed in (("ot", False), ("blast", True)):
         for s in [*IDEALISED, *(f"{c}_signal" for c in CLEANED)]:
@@ -137,9 +138,10 @@ def measure(files):
         for subset in ("all", "faint"):
             m[f"emission.slopes_{subset}"] = fits.loc[fits["subset"] == subset,
                                                       "slope"].to_numpy(float)
-    if "gas_mass_from" in files:
-        with h5py.File(files["gas_mass_from"], "r") as f:
-            m["std.gas_mass"] = float(f["PartType0/Masses"][0]) * 1e10
+    for res, prefix in (("standard", "std"), ("high", "high")):
+        if f"gas_mass_{res}" in files:
+            with h5py.File(files[f"gas_mass_{res}"], "r") as f:
+                m[f"{prefix}.gas_mass"] = float(f["PartType0/Masses"][0]) * 1e10
     return m
 
 
@@ -158,31 +160,36 @@ def _fmt(x, digits=3):
 
 
 class _Card:
-    """Collects the rows; ``add`` takes the verdict inputs and writes the row."""
+    """Collects the rows; ``add`` takes the verdict inputs and writes the row. A cluster claim
+    that does not hold gives, in its reason, the M200 and gas particle mass of the runs it is
+    about (``resolution``: std or high) beside the paper's particle mass."""
 
     def __init__(self, m):
         self.m, self.rows = m, []
-        masses = [_get(m, f"std.{s}.m200") for s in CLUSTER]
-        masses = [x for x in masses if np.isfinite(x)]
-        self.m200 = float(np.median(masses)) if masses else NAN
-        self.paper_cluster = abs(self.m200 / PAPER_M200 - 1.0) <= M200_TOLERANCE
-        gas = _get(m, "std.gas_mass")
-        self.context = (f"; here M200 = {_fmt(self.m200)} Msun, gas particles "
-                        f"{_fmt(gas, 2)} Msun (paper {_fmt(PAPER_GAS_MASS, 2)})")
+        self.m200, self.context = {}, {}
+        for res, schemes in (("std", CLUSTER), ("high", ("cleaned", "pm05_cleaned"))):
+            masses = [x for x in (_get(m, f"{res}.{s}.m200") for s in schemes) if np.isfinite(x)]
+            self.m200[res] = float(np.median(masses)) if masses else NAN
+            self.context[res] = (f"; here M200 = {_fmt(self.m200[res])} Msun, gas particles "
+                                 f"{_fmt(_get(m, f'{res}.gas_mass'), 2)} Msun (paper "
+                                 f"{_fmt(PAPER_GAS_MASS[res], 2)})")
+        self.paper_cluster = abs(self.m200["std"] / PAPER_M200 - 1.0) <= M200_TOLERANCE
 
-    def add(self, section, claim, paper, ours, ok, reason, absolute=False, values=()):
+    def add(self, section, claim, paper, ours, ok, reason, absolute=False, values=(),
+            resolution="std"):
         if any(not np.all(np.isfinite(v)) for v in values):
             verdict, why = NOT_COMPARABLE, ("not measured: a run is not configured, or the "
                                             "region holds no gas at this resolution")
             ours = "n/a"
         elif absolute and not self.paper_cluster:
             verdict = NOT_COMPARABLE
-            why = (f"the cluster has M200 = {_fmt(self.m200)} Msun, not the paper's "
+            why = (f"the cluster has M200 = {_fmt(self.m200['std'])} Msun, not the paper's "
                    f"{PAPER_M200:.3g} (within {M200_TOLERANCE:.0%})")
         elif ok:
             verdict, why = HOLDS, ""
         else:
-            verdict, why = FAILS, reason + (self.context if section.startswith("4") else "")
+            verdict, why = FAILS, reason + (self.context[resolution]
+                                            if section.startswith("4") else "")
         self.rows.append({"section": section, "claim": claim, "paper": paper, "ours": ours,
                           "verdict": verdict, "reason": why})
 
@@ -289,7 +296,8 @@ def _high(card, m):
                         f"of the standard run's)", "the same cluster",
                  f"M200 {dm:+.1%}, centre {dc:.2f} r200",
                  abs(dm) <= SAME_CLUSTER_M200 and dc <= SAME_CLUSTER_CENTRE,
-                 f"M200 differs by {dm:+.1%} and the centre by {dc:.2f} r200", values=[dm, dc])
+                 f"M200 differs by {dm:+.1%} and the centre by {dc:.2f} r200", values=[dm, dc],
+                 resolution="high")
     for key, value, text in (("high.cleaned.B_centre", 1.5e-6, "a centre of 1.5 uG in the "
                                                               "high-resolution Cleaned run"),
                              ("high.cleaned.B_peak", 2.5e-6, "a central peak of 2.5 uG in "
@@ -302,14 +310,15 @@ def _high(card, m):
         off = _dex(b, value)
         card.add("4.2", f"|B| reaches {text}", f"{value:.2g} G", f"{_fmt(b, 2)} G",
                  abs(off) <= ORDER_DEX, f"{_fmt(off, 2)} dex from {value:.2g} G",
-                 absolute=True, values=[b])
+                 absolute=True, values=[b], resolution="high")
     r = _dex(_get(m, "high.pm05_cleaned.eta_r200"), _get(m, "std.pm05_cleaned.eta_r200"))
     a = _dex(_get(m, "high.pm05_cleaned.alpha_B_r200"), _get(m, "std.pm05_cleaned.alpha_B_r200"))
     card.add("4.2", "PM05's resistivity rises ~10x from standard to high resolution (PM05 "
                     "cleaned, mean eta within r200)", "~10x", f"{_fmt(10 ** r, 2)}x",
              abs(r - 1.0) <= ORDER_DEX,
              f"the ratio is {_fmt(10 ** r, 2)}, alpha_B's {_fmt(10 ** a, 2)} (eta ~ alpha_B "
-             f"v_sig r_ij / 2: the rest is the signal speed and the smaller h)", values=[r])
+             f"v_sig r_ij / 2: the rest is the signal speed and the smaller h)", values=[r],
+             resolution="high")
 
 
 def _emission(card, m):
@@ -318,12 +327,12 @@ def _emission(card, m):
     card.add("4.3", "L_X,500 = 3.11e44 erg/s (high-resolution Cleaned)", "3.11e44 erg/s",
              f"{_fmt(lx)} erg/s", abs(off) <= FACTOR_DEX,
              f"{_fmt(off, 2)} dex from 3.11e44 (tolerance a factor 2)", absolute=True,
-             values=[lx])
+             values=[lx], resolution="high")
     ix = _get(m, "emission.peak_I_X")
     off = _dex(ix, 1e-3)
     card.add("4.3", "The X-ray intensity peaks at ~1e-3 erg/s/cm^2 (Fig. 11)", "~1e-3",
              _fmt(ix, 2), abs(off) <= ORDER_DEX, f"{_fmt(off, 2)} dex from 1e-3",
-             absolute=True, values=[ix])
+             absolute=True, values=[ix], resolution="high")
     for subset, lo, hi, text in (("all", 0.914, 0.934, "all pixels"),
                                  ("faint", 0.998, 1.024, "I_X <= 1e-4")):
         s = np.asarray(m.get(f"emission.slopes_{subset}", [NAN]), float)
@@ -332,7 +341,7 @@ def _emission(card, m):
                  f"{lo} - {hi}", ", ".join(_fmt(x, 3) for x in s),
                  bool(np.all(np.abs(s - 1.0) <= 0.1)),
                  f"a slope is {_fmt(s[np.argmax(np.abs(s - 1.0))], 3)}, more than 0.1 from 1",
-                 values=[s])
+                 values=[s], resolution="high")
 
 
 def claims_table(**files):

@@ -292,7 +292,7 @@ def claims_inputs(wc):
     """The files the scorecard reads (solver/analysis/claims.measure's names), for the
     configured schemes: the idealised MHD runs of Figs 1-4 and A1, the standard cluster runs'
     histories and profiles, the high runs' slices and profiles and the high Cleaned emission
-    (if `high` is configured)."""
+    (if `high` is configured), and a snapshot of each resolution for its gas particle mass."""
     files = {}
     for s in configured(MAP_SCHEMES):
         files[f"ot_{s}"] = f"{run_dir(wc.scale, 'orszag_tang', s)}/final.h5"
@@ -306,12 +306,13 @@ def claims_inputs(wc):
     for s in configured(COSMO_SCHEMES_ALL):
         files[f"history_{s}"] = cluster("standard", s, "history.csv")
         files[f"profiles_{s}"] = cluster("standard", s, "profiles.csv")
-        files.setdefault("gas_mass_from", cluster("standard", s, "final.h5"))
+        files.setdefault("gas_mass_standard", cluster("standard", s, "final.h5"))
     if "high" not in config["resolutions"]:
         return files
     for s in configured(["cleaned", "pm05_cleaned"]):
         files[f"high_slices_{s}"] = cluster("high", s, "slices.h5")
         files[f"high_profiles_{s}"] = cluster("high", s, "profiles.csv")
+        files.setdefault("gas_mass_high", cluster("high", s, "final.h5"))
     if configured(["cleaned"]):
         files["emission_maps"] = cluster("high", "cleaned", "emission.h5")
         files["emission_fits"] = cluster("high", "cleaned", "emission_fit.csv")
