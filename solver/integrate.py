@@ -8,8 +8,9 @@ Inactive particles enter the force sums with velocity, energy, B and psi predict
 first needs them (Simulation._predict).
 
 The run is cut into synchronisation intervals between consecutive output and diagnostic times.
-Each interval starts from a synchronised state with a full force evaluation, so a run resumed from
-a snapshot repeats exactly what the uninterrupted run does.
+Each interval starts from a synchronised state, complete with the rates of the evaluation that
+closed the last one (a snapshot holds them), so a run resumed from a snapshot repeats exactly
+what the uninterrupted run does.
 
 Cosmological runs keep physical positions and velocities but step only the peculiar motion: the
 drift moves the Hubble flow of the background exactly (timestep.drift) and acc is the peculiar
@@ -25,12 +26,16 @@ SPH forces go through the block steps in between. Velocity predictions inside a 
 the long-range kick's share of the time elapsed; the long-range field is smooth on the scale
 r_s >> h, so that is a common offset of all neighbours and no velocity difference feels it.
 
-Each synchronisation point has two evaluations with every particle active: the closing one of
-an interval (for its last half kicks) and the opening one of the next, made from the synchronised
-state alone so that a run resumed from a snapshot continues bit for bit. Gravity depends on the
-positions only, so the opening one takes the closing one's (acc_grav, phi: in memory, or in the
-snapshot) instead of a second walk, and the diagnostics' potential energy is the closing one's
-phi (``gravity_current``; measured in benchmarks/GRAVITY.md).
+Each synchronisation point has one evaluation with every particle active, the closing one of
+an interval: its forces give the last half kicks of the interval and the first of the next, as
+at every other step boundary (GADGET-2 too evaluates once there). The opening of the next
+interval takes them from the state, which holds them at a synchronisation point: gravity
+(acc_grav, phi: ``gravity_current``; the diagnostics' potential energy is the closing one's phi)
+and the gas's SPH rates (acc_hydro, du/dt, dB/dt, dpsi/dt, v_sig, lap u, div v, Omega:
+``sph_current``), in memory or in the snapshot resumed from; it finds only the neighbour lists
+again, from the state, for the timestep limiter. Before, the opening evaluated the SPH forces a
+second time from the kicked velocities, which took 14% of a cluster run's early time
+(benchmarks/GRAVITY.md and SPH.md).
 """
 import time as wallclock
 from pathlib import Path
@@ -100,8 +105,10 @@ class Simulation:
         self._t_sync = state.time  # the time of the last synchronisation (ti = 0)
         self._seen = np.zeros(state.n, np.bool_)  # scratch of _predict
         self._wake_end = np.full(state.n, -1, np.int64)  # scratch of wake_neighbours
-        # signal speeds and lap u, written for the active gas by sph_forces, zero for dark matter
-        self._vsig, self._lap_u = np.zeros(state.n), np.zeros(state.n)
+        # the gas's SPH rates (acc_hydro, dudt, dBdt, dpsidt, vsig, lap_u, divv, omega) are
+        # those of the current positions and velocities: after an evaluation with all the gas
+        # active (an interval's closing one), and in the snapshot a run resumes from
+        self.sph_current = False
         box = state.box
         self.tree = Tree(box.ndim, box.lo, box.size, box.periodic)
         self.steps_since_sort = REBUILD_EVERY
@@ -151,23 +158,32 @@ class Simulation:
         return sort
 
     def forces(self, ti_now):
-        """Density and forces of the particles active at ti_now.
+        """Density and forces of the particles active at ti_now (acc, dudt, dBdt, dpsidt, and
+        the gas's vsig and lap_u).
 
-        Returns (targets, lists, vsig, lap_u): the active particles, gas first, with their SPH
-        neighbour lists (empty for dark matter), signal speeds and lap u."""
+        Returns (targets, lists): the active particles, gas first, with their SPH neighbour lists
+        (empty for dark matter). At an interval's opening every particle is active at the
+        positions of the last one's closing evaluation, whose rates the state holds
+        (``sph_current``; in memory, or in the snapshot resumed from): they are reused, as at
+        every other step boundary, and only the neighbour lists are found again (for the
+        timestep limiter), from the state alone, so that a resumed run repeats them."""
         s = self.state
         targets = due(s.ti_begin, s.ti_step, ti_now)
         if s.n_gas and self._sort_or_refit(np.searchsorted(targets, s.n_gas) / s.n_gas):
             targets = due(s.ti_begin, s.ti_step, ti_now)  # the sort permuted the gas
         gas_targets = targets[targets < s.n_gas]
-        vsig, lap_u = self._vsig, self._lap_u
         # dark matter's acc is summed from zero; the gas's is set by sph_forces, after the
         # prediction has read the old one
         s.acc[targets[targets >= s.n_gas]] = 0.0
-        if s.n_gas:
-            lists = self._sph_forces(gas_targets, vsig, lap_u, ti_now)
-        else:
+        if not s.n_gas:
             lists = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
+        elif self.sph_current and gas_targets.shape[0] == s.n_gas:
+            lists = self.tree.neighbours(gas_targets, s.pos, self.radius)
+            s.acc[gas_targets] = s.acc_hydro[gas_targets]
+        else:
+            lists = self._sph_forces(gas_targets, ti_now)
+            s.acc_hydro[gas_targets] = s.acc[gas_targets]
+            self.sph_current = gas_targets.shape[0] == s.n_gas
         if self.gravity:
             self._gravity(targets, self._t_sync + ti_now * self.dt_tick)
         n_dm = targets.shape[0] - gas_targets.shape[0]
@@ -176,9 +192,9 @@ class Simulation:
                  np.concatenate([counts, np.zeros(n_dm, np.int64)]), nbrs)
         self.n_updates += targets.shape[0]
         self.n_evaluations += 1
-        return targets, lists, vsig, lap_u
+        return targets, lists
 
-    def _sph_forces(self, targets, vsig, lap_u, ti_now):
+    def _sph_forces(self, targets, ti_now):
         """Density, hydro and MHD forces of the active gas; returns their neighbour lists."""
         s = self.state
         p = self.p
@@ -198,7 +214,7 @@ class Simulation:
                    s.alpha, s.alpha_u, s.B_pred, s.psi_pred, s.alpha_B, s.divB, s.divv, s.frozen,
                    box.size, box.periodic, box.ndim, s.gamma, self.mhd, self.resistivity,
                    p["eta"] or 0.0, self.cleaning, p["sigma"], p["psi_divv_term"],
-                   p["beta_borve"], s.acc, s.dudt, vsig, lap_u, s.dBdt, s.dpsidt)
+                   p["beta_borve"], s.acc, s.dudt, s.vsig, s.lap_u, s.dBdt, s.dpsidt)
         return lists
 
     def _predict(self, targets, lists, ti_now):
@@ -335,7 +351,7 @@ class Simulation:
                 self._mesh_field()
                 if ti > 0:  # the closing half kick, with the field at the step's end
                     self._long_range_kick(pm_ticks * dt_tick)
-            targets, lists, vsig, lap_u = self.forces(ti)
+            targets, lists = self.forces(ti)
             dt_old = s.ti_step[targets] * dt_tick
             if ti == n_ticks:
                 self._kick(targets, dt_old, np.zeros_like(dt_old))
@@ -343,16 +359,16 @@ class Simulation:
                 s.ti_step[:] = 0
                 break
             slot[targets] = np.arange(targets.shape[0])
-            steps = new_steps(targets, *lists, slot, s.h, vsig, s.acc, s.acc_long, self.softening(),
-                              s.ti_step, ti, dt_tick, max_ticks, p["courant"], p["force_factor"],
-                              p["eta_grav"] if self.gravity else 0.0)
+            steps = new_steps(targets, *lists, slot, s.h, s.vsig, s.acc, s.acc_long,
+                              self.softening(), s.ti_step, ti, dt_tick, max_ticks, p["courant"],
+                              p["force_factor"], p["eta_grav"] if self.gravity else 0.0)
             if steps.min() < 1:
-                self._underflow(targets, steps, vsig, t0 + ti * dt_tick, dt_tick)
+                self._underflow(targets, steps, t0 + ti * dt_tick, dt_tick)
             wake_neighbours(targets, *lists, slot, steps, ti, s.ti_begin, s.ti_step, s.vel, s.u,
                             s.B, s.psi, s.acc, s.dudt, s.dBdt, s.dpsidt, dt_tick, self._wake_end)
             dt_new = steps * dt_tick
             gas = targets < s.n_gas
-            update_switches(targets[gas], dt_new[gas], s.h, s.u_pred, s.divv, lap_u, s.alpha,
+            update_switches(targets[gas], dt_new[gas], s.h, s.u_pred, s.divv, s.lap_u, s.alpha,
                             s.alpha_u, s.frozen, s.gamma, p["alpha_av_min"], p["alpha_av_max"],
                             p["conductivity"])
             self._kick(targets, dt_old, dt_new)
@@ -396,7 +412,7 @@ class Simulation:
                                f"{self.when(t)}; the run stops, its last snapshot is the last "
                                "good state")
 
-    def _underflow(self, targets, steps, vsig, t, dt_tick):
+    def _underflow(self, targets, steps, t, dt_tick):
         """The RunError of a step shorter than one tick of the timeline, naming the particles
         and the criterion that set their steps (timestep.py's, with its constants)."""
         s = self.state
@@ -407,7 +423,7 @@ class Simulation:
         for k in np.flatnonzero(steps < 1)[:5]:
             i = targets[k]
             with np.errstate(divide="ignore", invalid="ignore"):
-                crit = {"Courant": p["courant"] * s.h[i] / vsig[i],
+                crit = {"Courant": p["courant"] * s.h[i] / s.vsig[i],
                         "force": p["force_factor"] * np.sqrt(s.h[i] / a[i]),
                         "gravity": np.sqrt(2 * p["eta_grav"] * eps[i] / a[i])
                         if self.gravity else np.inf}
@@ -447,7 +463,7 @@ class Simulation:
         """Every particle from t to t_end (timestep.drift; the Hubble flow exactly in
         cosmological runs)."""
         s = self.state
-        self._mesh_current = self.gravity_current = False
+        self._mesh_current = self.gravity_current = self.sph_current = False
         if self.cosmo is None:
             drift(t_end - t, s.pos, s.vel, s.rho, s.h, s.divv, s.frozen, s.box.ndim)
             return
@@ -636,6 +652,7 @@ def run(params, out_dir, make_state, log=print):
         sim.n_steps, sim.n_updates = rows[-1]["n_steps"], rows[-1]["n_updates"]
         sim.n_updates_reported = sim.n_updates
         sim.gravity_current = sim.gravity  # the snapshot's acc_grav and phi are of its positions
+        sim.sph_current = io.holds_sph_rates(ckpt)  # and its SPH rates (older ones lack them)
     else:
         sim.initialise()
         rows.append({**sim.diagnostics(), "wall_seconds": 0.0})

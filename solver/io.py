@@ -28,6 +28,13 @@ GAS_DATASETS = {
     "InternalEnergy": ("u", "f8"), "AlphaAV": ("alpha", "f8"), "AlphaU": ("alpha_u", "f8"),
     "TimeBin": ("timebin", "i1"), "Boundary": ("frozen", "u1"),
 }
+# the gas's SPH evaluation at the synchronisation point, which the next interval's opening
+# kick and timesteps reuse (integrate.Simulation.forces), so a resumed run repeats it exactly
+SPH_RATE_DATASETS = {
+    "HydroAcceleration": ("acc_hydro", "f8"), "InternalEnergyRate": ("dudt", "f8"),
+    "GradHTerm": ("omega", "f8"), "VelocityDivergence": ("divv", "f8"),
+    "SignalVelocity": ("vsig", "f8"), "LaplacianInternalEnergy": ("lap_u", "f8"),
+}
 DM_DATASETS = {
     "Coordinates": ("pos", "f8"), "Velocities": ("vel", "f8"), "Masses": ("mass", "f8"),
     "ParticleIDs": ("ids", "i8"), "TimeBin": ("timebin", "i1"),
@@ -38,6 +45,7 @@ GRAVITY_DATASETS = {"Softening": ("soft", "f8"), "Acceleration": ("acc_grav", "f
                     "Potential": ("phi", "f8")}
 MHD_DATASETS = {"MagneticField": ("B", "f8"), "DivB": ("divB", "f8"), "Psi": ("psi", "f8"),
                 "AlphaB": ("alpha_B", "f8")}
+MHD_RATE_DATASETS = {"MagneticFieldRate": ("dBdt", "f8"), "PsiRate": ("dpsidt", "f8")}
 
 
 @contextlib.contextmanager
@@ -100,9 +108,14 @@ def write_snapshot(path, state, params, units=IDEALISED.snapshot_attrs, header=N
         if cosmological:  # pynbody reads the cosmology here, not from the header
             par.attrs.update({k: header[k] for k in TOOL_COSMOLOGY})
         gas = f.create_group("PartType0")
-        # a run writes its scheme's fields; initial conditions (no scheme) every field they set
-        mhd = SCHEMES[params["scheme"]].mhd if "scheme" in params else bool(state.B.any())
-        for name, (key, dtype) in (GAS_DATASETS | (MHD_DATASETS if mhd else {})).items():
+        # a run writes its scheme's fields and rates; initial conditions (no scheme) every field
+        # they set
+        run = "scheme" in params
+        mhd = SCHEMES[params["scheme"]].mhd if run else bool(state.B.any())
+        fields = GAS_DATASETS | (MHD_DATASETS if mhd else {})
+        if run:
+            fields |= SPH_RATE_DATASETS | (MHD_RATE_DATASETS if mhd else {})
+        for name, (key, dtype) in fields.items():
             gas.create_dataset(name, data=state.arrays[key][:ng].astype(dtype))
         if mhd:
             gas.create_dataset("DivBError", data=state.divb_error())
@@ -165,13 +178,24 @@ def read_snapshot(path):
         state = State.allocate(ng + ndm, box, float(hdr["Gamma"]), n_gas=ng)
         state.time = float(hdr["Time"])
         for group, datasets, part in (
-                ("PartType0", GAS_DATASETS | MHD_DATASETS | GRAVITY_DATASETS, slice(0, ng)),
+                ("PartType0", GAS_DATASETS | MHD_DATASETS | SPH_RATE_DATASETS | MHD_RATE_DATASETS
+                 | GRAVITY_DATASETS, slice(0, ng)),
                 ("PartType1", DM_DATASETS | GRAVITY_DATASETS, slice(ng, ng + ndm))):
             for name, (key, _) in datasets.items():
                 if group in f and name in f[group]:
                     state.arrays[key][part] = f[group][name][...]
         params = {k: _decode(v) for k, v in f["Parameters"].attrs.items()}
     return state, params
+
+
+def holds_sph_rates(path):
+    """Whether a snapshot holds the gas's SPH rates (SPH_RATE_DATASETS, and MHD_RATE_DATASETS
+    beside a magnetic field), which the first interval of a run resumed from it reuses; older
+    snapshots do not, and the run then evaluates them afresh."""
+    with h5py.File(path, "r") as f:
+        gas = f.get("PartType0", {})
+        needed = SPH_RATE_DATASETS | (MHD_RATE_DATASETS if "MagneticField" in gas else {})
+        return all(name in gas for name in needed)
 
 
 def write_table(path, rows):

@@ -4,7 +4,8 @@ Vectors are (N, 3) in 1, 2 and 3D (unused components are zero). During a step ``
 hold the kick (half-step) values used to drift; ``vel_pred``/``u_pred`` (and B, psi) are the values
 predicted at the current time, which the force loops read, kept up to date only for the active
 gas and their neighbours (timestep.predict). At synchronisation points (every output) the two
-agree and the state is complete: a snapshot of it is a checkpoint.
+agree and the state is complete, the rates of the last evaluation included: a snapshot of it is
+a checkpoint.
 Gas comes first: particles [0, n_gas) are gas (SPH), the rest collisionless dark matter (GADGET
 order), whose gas fields stay zero.
 """
@@ -21,6 +22,7 @@ FIELDS = {  # name: components (0 = scalar); the evolved and derived per-particl
     "soft": 0, "phi": 0, "acc_grav": 3,  # self-gravity: softening, potential, its acceleration
     "acc_long": 3, "phi_long": 0,  # TreePM: the long-range part of the current PM step
     "h": 0, "rho": 0, "omega": 0, "divv": 0,
+    "acc_hydro": 3, "vsig": 0, "lap_u": 0,  # of the gas's last SPH evaluation (hydro and MHD)
     "alpha": 0, "alpha_u": 0,
     "B": 3, "B_pred": 3, "dBdt": 3, "psi": 0, "psi_pred": 0, "dpsidt": 0,  # MHD (zero in hydro)
     "alpha_B": 0, "divB": 0,

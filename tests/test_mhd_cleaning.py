@@ -132,7 +132,7 @@ def test_the_signal_cleaning_speed_is_the_largest_pair_signal_speed():
         st.psi[:] = np.random.default_rng(1).normal(0.0, 0.1, st.n)
         sim = Simulation(st, p)
         sim.initialise()
-        out[speed] = (st.dpsidt.copy(), sim._vsig.copy(), st.fast_speed(), st.divB.copy(),
+        out[speed] = (st.dpsidt.copy(), st.vsig.copy(), st.fast_speed(), st.divB.copy(),
                       st.divv.copy(), st.psi.copy(), st.h.copy())
     for speed, (dpsi, vsig, vfast, divb, divv, psi, h) in out.items():
         vm = vsig if speed == "signal" else vfast

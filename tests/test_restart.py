@@ -2,7 +2,8 @@
 run straight through (every snapshot is a complete synchronised state): a Sedov blast, and a
 cosmological TreePM run with gas, whose intervals open with the gravity of the last one's closing
 evaluation (from memory when run straight, from the snapshot when resumed) and whose mesh field
-does not depend on the particles' order, which the SPH sort changes."""
+does not depend on the particles' order, which the SPH sort changes, and an MHD Orszag-Tang
+vortex; every interval opens with the SPH rates of the last one's closing evaluation."""
 import h5py
 import numpy as np
 import pandas as pd
@@ -17,6 +18,9 @@ PARAMS = dict(setup="sedov", resolution=12, t_end=0.01, output_times=[0.0025, 0.
 # 12 across: at 8 the relative criterion's walk was the same with and without the reuse
 TREEPM = dict(setup="zeldovich", resolution=12, gas=True, z_end=40.0,
               output_redshifts=[55.0, 50.0, 40.0], n_diagnostics=12)
+# MHD with cleaning and PM05's switch: the opening reuses dB/dt and dpsi/dt too
+MHD = dict(setup="orszag_tang", scheme="pm05_cleaned", resolution=16, t_end=0.06,
+           output_times=[0.02, 0.04, 0.06], n_diagnostics=6)
 
 
 WALL_CLOCK_COLUMNS = ("wall_seconds", "wall_left_seconds", "us_per_update")
@@ -26,7 +30,7 @@ class Killed(Exception):
     pass
 
 
-@pytest.mark.parametrize("params", [PARAMS, TREEPM], ids=["sedov", "treepm"])
+@pytest.mark.parametrize("params", [PARAMS, TREEPM, MHD], ids=["sedov", "treepm", "mhd"])
 def test_restart_is_bit_identical(tmp_path, monkeypatch, params):
     p, setup = resolve(params)
     integrate.run(p, tmp_path / "straight", setup.make_state, log=lambda *_: None)
