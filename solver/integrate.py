@@ -35,7 +35,7 @@ and the gas's SPH rates (acc_hydro, du/dt, dB/dt, dpsi/dt, v_sig, lap u, div v, 
 ``sph_current``), in memory or in the snapshot resumed from; it finds only the neighbour lists
 again, from the state, for the timestep limiter. Before, the opening evaluated the SPH forces a
 second time from the kicked velocities, which took 14% of a cluster run's early time
-(benchmarks/GRAVITY.md and SPH.md).
+(benchmarks/SPH.md, "One SPH evaluation per synchronisation point").
 """
 import time as wallclock
 from pathlib import Path
