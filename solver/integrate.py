@@ -106,8 +106,8 @@ class Simulation:
         self._seen = np.zeros(state.n, np.bool_)  # scratch of _predict
         self._wake_end = np.full(state.n, -1, np.int64)  # scratch of wake_neighbours
         # the gas's SPH rates (acc_hydro, dudt, dBdt, dpsidt, vsig, lap_u, divv, omega) are
-        # those of the current positions and velocities: after an evaluation with all the gas
-        # active (an interval's closing one), and in the snapshot a run resumes from
+        # those of an evaluation with all the gas active at the current positions (an
+        # interval's closing one, or the snapshot's a run resumes from): the opening reuses them
         self.sph_current = False
         box = state.box
         self.tree = Tree(box.ndim, box.lo, box.size, box.periodic)
