@@ -39,6 +39,27 @@ def test_snapshot_layout(tmp_path):
         assert np.array_equal(back.arrays[name], st.arrays[name])
 
 
+def test_run_snapshots_hold_the_rates_a_resume_reuses(tmp_path):
+    """A run's snapshot holds the SPH rates (and the MHD ones with a field) and reads them back;
+    one without them (older, or initial conditions) says so, and a resume evaluates afresh."""
+    p, setup = resolve({"setup": "orszag_tang", "scheme": "pm05_cleaned", "resolution": 8})
+    st = setup.make_state(p)
+    for i, key in enumerate(("acc_hydro", "dudt", "omega", "divv", "vsig", "lap_u", "dBdt",
+                             "dpsidt")):
+        st.arrays[key][...] = np.random.default_rng(i).random(st.arrays[key].shape)
+    io.write_snapshot(tmp_path / "s.h5", st, p)
+    assert io.holds_sph_rates(tmp_path / "s.h5")
+    back, _ = io.read_snapshot(tmp_path / "s.h5")
+    for key in ("acc_hydro", "dudt", "omega", "divv", "vsig", "lap_u", "dBdt", "dpsidt"):
+        assert np.array_equal(back.arrays[key], st.arrays[key]), key
+    with h5py.File(tmp_path / "s.h5", "a") as f:
+        del f["PartType0/PsiRate"]
+    assert not io.holds_sph_rates(tmp_path / "s.h5")
+    ics = {k: v for k, v in p.items() if k != "scheme"}  # initial conditions: no rates
+    io.write_snapshot(tmp_path / "ics.h5", st, ics)
+    assert not io.holds_sph_rates(tmp_path / "ics.h5")
+
+
 def test_failed_write_leaves_nothing(tmp_path):
     target = tmp_path / "x.h5"
     with pytest.raises(RuntimeError):
