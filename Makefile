@@ -1,4 +1,5 @@
-# make reproduce: every figure at the configured scale (config/config.yaml; default laptop)
+# make reproduce: every figure at the configured scale (config/config.yaml; default laptop);
+#                 after a kill, it resumes (workflow/reproduce.py)
 # make test:      the test suite (includes the ci-scale workflow end to end)
 # make docs:      docs/figures/ (the paper's figures, PNG) and the README's scorecard, from
 #                 results/laptop/ (after make reproduce)
@@ -13,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $@
 
 reproduce: $(STAMP)
-	$(VENV)/bin/snakemake --cores 2
+	$(VENV)/bin/python workflow/reproduce.py --cores 2
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -q

@@ -3,10 +3,13 @@
 Each test runs snakemake in a temporary copy of Snakefile, config/, workflow/ and resources/ (the
 reference solutions), so the repo's results/ and .snakemake/ are never touched."""
 import json
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import h5py
@@ -263,6 +266,36 @@ def test_a_killed_run_resumes_from_its_last_snapshot(tmp_path):
     (folder / "final.h5").unlink()
     run = snakemake(work, target, "--cores", "1", "--config", "scale=ci")
     assert run.returncode == 0 and "resuming" not in (folder / "run.log").read_text()
+
+
+def test_make_reproduce_resumes_after_a_kill(tmp_path):
+    """A Snakemake killed by SIGKILL leaves its lock, and plain `snakemake` refuses to start;
+    `make reproduce` (workflow/reproduce.py) refuses too while a job of it still runs in the
+    folder, naming the process, and once none runs it removes the lock and resumes."""
+    (tmp_path / "Snakefile").write_text(
+        'rule all:\n    output: "done"\n    shell: "test -e go || sleep 120; touch {output}"\n')
+    reproduce = [sys.executable, str(REPO / "workflow/reproduce.py"), "--cores", "1"]
+    first = subprocess.Popen(SNAKEMAKE + ["--cores", "1"], cwd=tmp_path, start_new_session=True,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    locks = tmp_path / ".snakemake/locks"
+    for _ in range(600):  # until the job runs: its lock is taken before it starts
+        if locks.is_dir() and any(locks.iterdir()) and (tmp_path / ".snakemake/log").is_dir():
+            break
+        time.sleep(0.1)
+    try:
+        busy = subprocess.run(reproduce, cwd=tmp_path, capture_output=True, text=True)
+        assert busy.returncode != 0 and f"PID {first.pid}" in busy.stderr, busy.stderr
+        assert any(locks.iterdir())
+    finally:
+        os.killpg(first.pid, signal.SIGKILL)  # snakemake and its job's shell
+        first.wait()
+    (tmp_path / "go").touch()
+    plain = snakemake(tmp_path, "--cores", "1")
+    assert plain.returncode != 0 and "cannot be locked" in plain.stdout + plain.stderr
+    again = subprocess.run(reproduce, cwd=tmp_path, capture_output=True, text=True)
+    assert again.returncode == 0, again.stdout[-2000:] + again.stderr[-3000:]
+    assert "removing the lock" in again.stdout and (tmp_path / "done").exists()
+    assert not (locks.is_dir() and any(locks.iterdir()))
 
 
 def test_impossible_zoom_target_fails_before_any_job(tmp_path):
