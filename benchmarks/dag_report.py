@@ -8,7 +8,11 @@ Job times come from the log's timestamps (1 s resolution; a job's start is the l
 announces it, its end the "Finished jobid" line), CPU from the `benchmark.tsv` of the jobs that
 write one (the simulations: cpu_time counts every thread). The DAG's wall time is the span from
 the first job's start to the last job's end in each log given (default: the newest log), summed
-over the logs, so a run resumed by a second `snakemake` call adds only its own span.
+over the logs, so a run resumed by a second `snakemake` call adds only its own span. A
+simulation killed with its DAG resumes from its last checkpoint in the next call; the compute it
+had done up to that checkpoint lies in no span, so it is added (its diagnostics' wall_seconds,
+which carry across the resume, beyond the wall of its last attempt in benchmark.tsv); the work
+it lost since that checkpoint is not.
 `core-min` is a stage's wall time weighted by its jobs' threads: with 2 cores, half of it is
 the stage's share of the span. Markdown tables on stdout, for the notes and benchmarks/*.md.
 """
@@ -80,12 +84,17 @@ def job_table(jobs, workdir, files):
     for job in jobs:
         wall = (job["end"] - job["start"]).total_seconds() if job["end"] else np.nan
         run_wall = cpu = np.nan
-        if job["benchmark"] and Path(workdir, job["benchmark"]).exists():
+        before = 0.0
+        if job["end"] and job["benchmark"] and Path(workdir, job["benchmark"]).exists():
             bench = pd.read_csv(Path(workdir, job["benchmark"]), sep="\t").iloc[-1]
             run_wall, cpu = bench["s"], bench["cpu_time"]
+            diag = Path(workdir, job["benchmark"]).with_name("diagnostics.csv")
+            if diag.exists():  # the run's own clock, carried across a resume
+                before = max(0.0, pd.read_csv(diag)["wall_seconds"].iloc[-1] - run_wall)
         rows.append({"stage": stage(job, files), "rule": job["rule"], "wall_s": wall,
+                     "job": job["rule"] + repr(sorted(job["wildcards"].items())),
                      "threads": job["threads"], "run_wall_s": run_wall, "cpu_s": cpu,
-                     "benchmark": job["benchmark"]})
+                     "benchmark": job["benchmark"], "before_resume_s": before})
     return pd.DataFrame(rows)
 
 
@@ -98,9 +107,19 @@ def print_stages(table, span_s):
         cpu = f"{g.cpu_s.sum() / 60:.1f}" if g.cpu_s.notna().any() else "-"
         print(f"| {name} | {len(g)} | {g.wall_s.sum() / 60:.1f} | {g.core_s.sum() / 60:.1f} | "
               f"{cpu} |")
-    unfinished = int(table.wall_s.isna().sum())
+    finished = set(table.job[table.wall_s.notna()])
+    killed = table.wall_s.isna()  # in its log; rerun in a later one if it finished there
+    rerun = int(table.job[killed].isin(finished).sum())
+    unfinished = int(killed.sum()) - rerun
     print(f"\nDAG wall time (span of the logs): **{span_s / 60:.1f} min ({span_s / 3600:.2f} h)**; "
-          f"{len(table)} jobs" + (f", {unfinished} not finished" if unfinished else ""))
+          f"{len(table)} jobs" + (f", {rerun} killed and rerun" if rerun else "")
+          + (f", {unfinished} not finished" if unfinished else ""))
+    resumed = table.before_resume_s.sum()
+    if resumed > 0:
+        total = span_s + resumed
+        n = int((table.before_resume_s > 0).sum())
+        print(f"plus {resumed / 60:.1f} min that {n} resumed run{'s' if n > 1 else ''} computed "
+              f"before the kill: **{total / 60:.1f} min ({total / 3600:.2f} h)**")
 
 
 def print_runs(table, workdir):
