@@ -2,6 +2,7 @@
 
 Each test runs snakemake in a temporary copy of Snakefile, config/, workflow/ and resources/ (the
 reference solutions), so the repo's results/ and .snakemake/ are never touched."""
+import contextlib
 import json
 import os
 import re
@@ -299,33 +300,64 @@ def test_a_killed_run_resumes_from_its_last_snapshot(tmp_path):
 
 
 def test_make_reproduce_resumes_after_a_kill(tmp_path):
-    """A Snakemake killed by SIGKILL leaves its lock, and plain `snakemake` refuses to start;
-    `make reproduce` (workflow/reproduce.py) refuses too while a job of it still runs in the
-    folder, naming the process, and once none runs it removes the lock and resumes."""
-    (tmp_path / "Snakefile").write_text(
-        'rule all:\n    output: "done"\n    shell: "test -e go || sleep 120; touch {output}"\n')
+    """A Snakemake killed by SIGKILL leaves its lock, and plain `snakemake` refuses to start.
+    `make reproduce` (workflow/reproduce.py) refuses too while that Snakemake, or a job it
+    left running, works in the folder, naming it; once none does, it removes the lock and
+    resumes."""
+    sys.path.insert(0, str(REPO / "workflow"))
+    from reproduce import running_here
+    (tmp_path / "job.py").write_text(
+        "import pathlib, time\nwhile not pathlib.Path('go').exists():\n    time.sleep(0.1)\n"
+        "pathlib.Path(snakemake.output[0]).touch()\n")
+    (tmp_path / "Snakefile").write_text('rule all:\n    output: "done"\n    script: "job.py"\n')
     reproduce = [sys.executable, str(REPO / "workflow/reproduce.py"), "--cores", "1"]
     first = subprocess.Popen(SNAKEMAKE + ["--cores", "1"], cwd=tmp_path, start_new_session=True,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     locks = tmp_path / ".snakemake/locks"
-    for _ in range(600):  # until the job runs: its lock is taken before it starts
-        if locks.is_dir() and any(locks.iterdir()) and (tmp_path / ".snakemake/log").is_dir():
+
+    def job():
+        return [pid for pid, cmd in running_here(tmp_path) if ".snakemake/scripts/" in cmd]
+    try:
+        for _ in range(600):  # until the job runs
+            if job():
+                break
+            time.sleep(0.1)
+        assert job() and any(locks.iterdir())
+        busy = subprocess.run(reproduce, cwd=tmp_path, capture_output=True, text=True)
+        assert busy.returncode != 0 and f"PID {first.pid}:" in busy.stderr, busy.stderr
+        os.kill(first.pid, signal.SIGKILL)  # Snakemake alone: its job is left running
+        first.wait()
+        left = subprocess.run(reproduce, cwd=tmp_path, capture_output=True, text=True)
+        assert left.returncode != 0 and f"PID {job()[0]}:" in left.stderr, left.stderr
+        plain = snakemake(tmp_path, "--cores", "1")
+        assert plain.returncode != 0 and "cannot be locked" in plain.stdout + plain.stderr
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(first.pid, signal.SIGKILL)  # whatever of it is left
+    for _ in range(100):
+        if not running_here(tmp_path):
             break
         time.sleep(0.1)
-    try:
-        busy = subprocess.run(reproduce, cwd=tmp_path, capture_output=True, text=True)
-        assert busy.returncode != 0 and f"PID {first.pid}" in busy.stderr, busy.stderr
-        assert any(locks.iterdir())
-    finally:
-        os.killpg(first.pid, signal.SIGKILL)  # snakemake and its job's shell
-        first.wait()
     (tmp_path / "go").touch()
-    plain = snakemake(tmp_path, "--cores", "1")
-    assert plain.returncode != 0 and "cannot be locked" in plain.stdout + plain.stderr
     again = subprocess.run(reproduce, cwd=tmp_path, capture_output=True, text=True)
     assert again.returncode == 0, again.stdout[-2000:] + again.stderr[-3000:]
     assert "removing the lock" in again.stdout and (tmp_path / "done").exists()
     assert not (locks.is_dir() and any(locks.iterdir()))
+
+
+def test_reproduce_knows_the_workflow_processes():
+    """What keeps a lock live: Snakemake, its script jobs and the solver runs they start
+    (workflow/scripts/run_solver.py's command), which outlive a killed Snakemake; not a
+    `tail -f` of its log or a tmux session named after it."""
+    sys.path.insert(0, str(REPO / "workflow"))
+    from reproduce import is_workflow_process
+    live = [[".venv/bin/python3", ".venv/bin/snakemake", "--cores", "2"],
+            [sys.executable, "-m", "snakemake", "--cores", "2"],
+            ["/bin/bash", "-c", "set -euo pipefail; python .snakemake/scripts/tmp1.run_solver.py"],
+            [sys.executable, "-m", "solver", "run", "results/p.yaml", "--out", "results/work"]]
+    other = [["tail", "-f", ".snakemake/log/1.snakemake.log"], ["tmux", "new", "-s", "snakemake"],
+             [sys.executable, "-m", "pytest", "tests/test_workflow.py"]]
+    assert all(map(is_workflow_process, live)) and not any(map(is_workflow_process, other))
 
 
 def test_impossible_zoom_target_fails_before_any_job(tmp_path):

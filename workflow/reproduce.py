@@ -6,11 +6,15 @@ A Snakemake process killed without its clean-up (SIGKILL, a power loss, a closed
 leaves its lock in `.snakemake/locks`, and the next `snakemake` in the folder refuses to start
 ("Directory cannot be locked"), though the run itself would resume: the profile reruns
 incomplete jobs, and each simulation resumes from its work folder. Snakemake cannot tell a
-stale lock from a live one. This can: when no other process working in this folder has
-`snakemake` in its command line (the main process and every job it started: their scripts run
-from `.snakemake/scripts/`), the lock is stale and `snakemake --unlock` removes it before the
-run. When one has, it stops with that process's PID and leaves the lock alone, so two runs
-never write the same files. Processes are read with psutil, which Snakemake itself requires.
+stale lock from a live one. This tells them apart on this host: the lock is live while a
+process other than this one and its parents works in the folder (its working directory) and is
+Snakemake itself (`snakemake` as its program or `-m snakemake`), one of its jobs (a script
+under `.snakemake/scripts/`) or a solver run (`-m solver`), which outlives a killed Snakemake.
+A process whose working directory cannot be read (another user's) counts as working here if
+it is one of those. While one lives, this refuses and names it; otherwise `snakemake --unlock`
+removes the stale lock before the run. Processes are read with psutil (Snakemake requires it).
+Not seen: runs on other hosts sharing the folder (a cluster's login and compute nodes) or in
+containers; there, unlock by hand (`snakemake --unlock`) once sure that none runs.
 """
 import os
 import subprocess
@@ -22,17 +26,26 @@ import psutil
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 
+def is_workflow_process(cmd):
+    """Whether a command line is Snakemake, one of its script jobs, or a solver run."""
+    if any(Path(arg).name == "snakemake" for arg in cmd[:2]):
+        return True
+    modules = {cmd[i + 1] for i in range(len(cmd) - 1) if cmd[i] == "-m"}
+    return bool(modules & {"snakemake", "solver"}) or any(
+        ".snakemake/scripts/" in arg for arg in cmd)
+
+
 def running_here(folder):
-    """The other processes whose working directory is folder and whose command line names
-    snakemake: (pid, command line) pairs."""
+    """(pid, command line) of the other workflow processes working in folder, or whose working
+    directory cannot be read."""
     folder = os.path.realpath(folder)
     own = {os.getpid(), *(p.pid for p in psutil.Process().parents())}
     found = []
     for p in psutil.process_iter(["cmdline", "cwd"]):
-        cmd, cwd = p.info["cmdline"], p.info["cwd"]  # None where access is denied
-        if p.pid in own or not cmd or not cwd or os.path.realpath(cwd) != folder:
+        cmd, cwd = p.info["cmdline"], p.info["cwd"]  # cmdline None for zombies, cwd where denied
+        if p.pid in own or not cmd or not is_workflow_process(cmd):
             continue
-        if any("snakemake" in arg for arg in cmd):
+        if cwd is None or os.path.realpath(cwd) == folder:
             found.append((p.pid, " ".join(cmd)))
     return found
 
@@ -44,14 +57,16 @@ def main(args):
         others = running_here(folder)
         if others:
             lines = "\n".join(f"  PID {pid}: {cmd}" for pid, cmd in others)
-            sys.exit(f"reproduce: Snakemake is already running in {folder}:\n{lines}\n"
-                     "Wait for it to end, or stop it; a later `make reproduce` resumes.")
-        print(f"reproduce: no Snakemake runs in {folder}; removing the lock a killed run left",
-              flush=True)
+            sys.exit(f"reproduce: the workflow is running in {folder}, or a killed Snakemake "
+                     f"left these of its processes:\n{lines}\nWait for a live run to end; stop "
+                     "left-over ones (kill PID). The next `make reproduce` resumes from the runs' "
+                     "checkpoints.")
+        print(f"reproduce: no workflow process runs in {folder}; removing the lock a killed "
+              "run left", flush=True)
         unlock = subprocess.run(SNAKEMAKE + ["--unlock"])
         if unlock.returncode:
             return unlock.returncode
-    return subprocess.run(SNAKEMAKE + list(args)).returncode
+    os.execv(sys.executable, SNAKEMAKE + list(args))  # signals (Ctrl-C) reach Snakemake itself
 
 
 if __name__ == "__main__":
