@@ -9,10 +9,13 @@ announces it, its end the "Finished jobid" line), CPU from the `benchmark.tsv` o
 write one (the simulations: cpu_time counts every thread). The DAG's wall time is the span from
 the first job's start to the last job's end in each log given (default: the newest log), summed
 over the logs, so a run resumed by a second `snakemake` call adds only its own span. A
-simulation killed with its DAG resumes from its last checkpoint in the next call; the compute it
-had done up to that checkpoint lies in no span, so it is added (its diagnostics' wall_seconds,
-which carry across the resume, beyond the wall of its last attempt in benchmark.tsv); the work
-it lost since that checkpoint is not.
+simulation killed with its DAG resumes from its last checkpoint in the next call: the compute
+it had checkpointed (its diagnostics' wall_seconds, which carry across the resume, beyond the
+wall of its last attempt in benchmark.tsv) ran from its start in the first log, so that log's
+span reaches at least that far (for a run killed more than once, all of it is placed in the
+first log: an overestimate). The work lost since the checkpoint is not counted. A run's wall
+and CPU are those of its last attempt; its microseconds per update are its own clock's over
+all its updates.
 `core-min` is a stage's wall time weighted by its jobs' threads: with 2 cores, half of it is
 the stage's share of the span. Markdown tables on stdout, for the notes and benchmarks/*.md.
 """
@@ -80,22 +83,42 @@ def rule_files(workdir):
 
 
 def job_table(jobs, workdir, files):
+    """One row per job attempt (log, start, end); the files of a simulation (its benchmark and
+    diagnostics) are read for its last finished attempt only."""
     rows = []
     for job in jobs:
-        wall = (job["end"] - job["start"]).total_seconds() if job["end"] else np.nan
-        run_wall = cpu = np.nan
-        before = 0.0
-        if job["end"] and job["benchmark"] and Path(workdir, job["benchmark"]).exists():
-            bench = pd.read_csv(Path(workdir, job["benchmark"]), sep="\t").iloc[-1]
-            run_wall, cpu = bench["s"], bench["cpu_time"]
-            diag = Path(workdir, job["benchmark"]).with_name("diagnostics.csv")
-            if diag.exists():  # the run's own clock, carried across a resume
-                before = max(0.0, pd.read_csv(diag)["wall_seconds"].iloc[-1] - run_wall)
-        rows.append({"stage": stage(job, files), "rule": job["rule"], "wall_s": wall,
+        rows.append({"stage": stage(job, files), "rule": job["rule"], "log": job["log"],
                      "job": job["rule"] + repr(sorted(job["wildcards"].items())),
-                     "threads": job["threads"], "run_wall_s": run_wall, "cpu_s": cpu,
-                     "benchmark": job["benchmark"], "before_resume_s": before})
-    return pd.DataFrame(rows)
+                     "start": job["start"], "end": job["end"],
+                     "wall_s": (job["end"] - job["start"]).total_seconds() if job["end"]
+                     else np.nan, "threads": job["threads"], "benchmark": job["benchmark"],
+                     "run_wall_s": np.nan, "cpu_s": np.nan, "clock_s": np.nan, "updates": np.nan})
+    table = pd.DataFrame(rows)
+    last = table[table.end.notna() & table.benchmark.notna()].drop_duplicates("job", keep="last")
+    for i, bench in zip(last.index, last.benchmark):
+        if Path(workdir, bench).exists():
+            b = pd.read_csv(Path(workdir, bench), sep="\t").iloc[-1]
+            table.loc[i, ["run_wall_s", "cpu_s"]] = b["s"], b["cpu_time"]
+        diag = Path(workdir, bench).with_name("diagnostics.csv")
+        if diag.exists():  # the run's own clock, carried across a resume
+            d = pd.read_csv(diag).iloc[-1]
+            table.loc[i, ["clock_s", "updates"]] = d["wall_seconds"], d["n_updates"]
+    return table
+
+
+def span(table):
+    """The DAG's wall time: each log's span, reaching at least to where a simulation killed in
+    it had computed its checkpointed part (module docstring), summed over the logs."""
+    done = table[table.clock_s.notna()].set_index("job")
+    before = (done.clock_s - done.run_wall_s).clip(lower=0.0)
+    killed = table[table.end.isna() & table.job.isin(before.index)].drop_duplicates("job")
+    reach = killed.start + pd.to_timedelta(before[killed.job].to_numpy(), unit="s")
+    total = 0.0
+    for log, g in table.groupby("log"):
+        ends = [*g.end.dropna(), *reach[killed.log == log]]
+        if ends:
+            total += (max(ends) - g.start.min()).total_seconds()
+    return total
 
 
 def print_stages(table, span_s):
@@ -105,37 +128,28 @@ def print_stages(table, span_s):
     order = table.groupby("stage").core_s.sum().sort_values(ascending=False).index
     for name, g in ((name, table[table.stage == name]) for name in order):
         cpu = f"{g.cpu_s.sum() / 60:.1f}" if g.cpu_s.notna().any() else "-"
-        print(f"| {name} | {len(g)} | {g.wall_s.sum() / 60:.1f} | {g.core_s.sum() / 60:.1f} | "
-              f"{cpu} |")
+        print(f"| {name} | {g.job.nunique()} | {g.wall_s.sum() / 60:.1f} | "
+              f"{g.core_s.sum() / 60:.1f} | {cpu} |")
     finished = set(table.job[table.wall_s.notna()])
     killed = table.wall_s.isna()  # in its log; rerun in a later one if it finished there
-    rerun = int(table.job[killed].isin(finished).sum())
-    unfinished = int(killed.sum()) - rerun
+    rerun = int(table.job[killed].drop_duplicates().isin(finished).sum())
+    unfinished = table.job.nunique() - len(finished)
     print(f"\nDAG wall time (span of the logs): **{span_s / 60:.1f} min ({span_s / 3600:.2f} h)**; "
-          f"{len(table)} jobs" + (f", {rerun} killed and rerun" if rerun else "")
+          f"{table.job.nunique()} jobs" + (f", {rerun} killed and rerun" if rerun else "")
           + (f", {unfinished} not finished" if unfinished else ""))
-    resumed = table.before_resume_s.sum()
-    if resumed > 0:
-        total = span_s + resumed
-        n = int((table.before_resume_s > 0).sum())
-        print(f"plus {resumed / 60:.1f} min that {n} resumed run{'s' if n > 1 else ''} computed "
-              f"before the kill: **{total / 60:.1f} min ({total / 3600:.2f} h)**")
 
 
-def print_runs(table, workdir):
-    """Each simulation (its last job, if a log holds several): its benchmark's wall and CPU, its
-    diagnostics' updates."""
+def print_runs(table):
+    """Each simulation: its last attempt's wall and CPU (benchmark.tsv), its updates, and its
+    own clock's microseconds per update."""
     print("\n| run | threads | wall s | CPU s | updates | wall us per update |")
     print("|---|---|---|---|---|---|")
-    runs = table[table.benchmark.notna()].drop_duplicates("benchmark", keep="last")
-    for row in runs.itertuples():
+    for row in table[table.updates.notna()].itertuples():
         run = Path(row.benchmark).parent
-        diag = Path(workdir, run, "diagnostics.csv")
-        updates = pd.read_csv(diag)["n_updates"].iloc[-1] if diag.exists() else np.nan
         print(f"| {run.relative_to(run.parts[0])} | {row.threads} | "
               + " | ".join("-" if np.isnan(x) else f"{x:{f}}" for x, f in
-                           ((row.run_wall_s, ".0f"), (row.cpu_s, ".0f"), (updates, ".3g"),
-                            (row.run_wall_s / updates * 1e6, ".1f"))) + " |")
+                           ((row.run_wall_s, ".0f"), (row.cpu_s, ".0f"), (row.updates, ".3g"),
+                            (row.clock_s / row.updates * 1e6, ".1f"))) + " |")
 
 
 def print_halos(results):
@@ -172,16 +186,12 @@ def main():
     ap.add_argument("--log", nargs="*", help="Snakemake logs (default: the newest)")
     a = ap.parse_args()
     logs = a.log or sorted(Path(a.workdir, ".snakemake/log").glob("*.snakemake.log"))[-1:]
-    jobs, span = [], 0.0
+    jobs = []
     for log in logs:
-        found = list(parse_log(log).values())
-        ends = [j["end"] for j in found if j["end"]]
-        if ends:
-            span += (max(ends) - min(j["start"] for j in found)).total_seconds()
-        jobs += found
+        jobs += [{**job, "log": str(log)} for job in parse_log(log).values()]
     table = job_table(jobs, a.workdir, rule_files(a.workdir))
-    print_stages(table, span)
-    print_runs(table, a.workdir)
+    print_stages(table, span(table))
+    print_runs(table)
     print_halos(Path(a.workdir, "results", a.scale))
 
 

@@ -96,33 +96,43 @@ def test_dag_report_accounts_for_every_job(ci):
 
 
 def test_dag_report_counts_a_run_resumed_across_logs(tmp_path):
-    """A DAG killed while a run works and started again: the report sums the two logs' spans,
-    names the job killed and rerun, and adds the compute the run had checkpointed before its
-    resume (its diagnostics' clock beyond its last attempt's benchmark), 400 s less the 5 s
-    its second start-up took."""
-    run = "results/laptop/idealized/orszag_tang/standard"
-    job = ("    benchmark: {run}/benchmark.tsv\n    wildcards: scale=laptop, setup=orszag_tang, "
-           "scheme=standard, variant=\n    threads: 2\n").format(run=run)
+    """A DAG killed while two runs work side by side, and started again: each log's span
+    reaches to where its killed runs had checkpointed (the runs' own clocks beyond their last
+    attempts' benchmarks: 1000 s and 800 s from 10:00, past the log's last finished job at
+    10:10), the longer one only, as they ran at the same time; the second log adds its 5
+    minutes. Each run's rate is its clock over all its updates."""
+    runs = {"standard": 1000.0, "cleaned": 800.0}  # compute checkpointed before the kill, s
+
+    def job(scheme):
+        return (f"    benchmark: results/laptop/idealized/orszag_tang/{scheme}/benchmark.tsv\n"
+                f"    wildcards: scale=laptop, setup=orszag_tang, scheme={scheme}, variant=\n"
+                "    threads: 1\n")
     logs = tmp_path / ".snakemake/log"
     logs.mkdir(parents=True)
     (logs / "1.snakemake.log").write_text(
         "[Mon Dec 21 10:00:00 2026]\nlocalrule sod_l1:\n    jobid: 1\n"
-        "[Mon Dec 21 10:00:00 2026]\nlocalrule run_idealized:\n    jobid: 2\n" + job +
-        "[Mon Dec 21 10:10:00 2026]\nFinished jobid: 1 (Rule: sod_l1)\n")  # then killed
+        + "".join(f"[Mon Dec 21 10:00:00 2026]\nlocalrule run_idealized:\n    jobid: {k}\n"
+                  + job(scheme) for k, scheme in enumerate(runs, 2))
+        + "[Mon Dec 21 10:10:00 2026]\nFinished jobid: 1 (Rule: sod_l1)\n")  # then killed
     (logs / "2.snakemake.log").write_text(
-        "[Mon Dec 21 12:00:00 2026]\nlocalrule run_idealized:\n    jobid: 5\n" + job +
-        "[Mon Dec 21 12:05:00 2026]\nFinished jobid: 5 (Rule: run_idealized)\n")
-    (tmp_path / run).mkdir(parents=True)
-    (tmp_path / run / "benchmark.tsv").write_text("s\tcpu_time\n295.0\t580.0\n")
-    pd.DataFrame({"wall_seconds": [0.0, 400.0, 690.0], "n_updates": [0, 1e6, 2e6]}).to_csv(
-        tmp_path / run / "diagnostics.csv", index=False)
+        "".join(f"[Mon Dec 21 12:00:00 2026]\nlocalrule run_idealized:\n    jobid: {k}\n"
+                + job(scheme) for k, scheme in enumerate(runs, 5))
+        + "[Mon Dec 21 12:05:00 2026]\nFinished jobid: 5 (Rule: run_idealized)\n"
+        + "[Mon Dec 21 12:05:00 2026]\nFinished jobid: 6 (Rule: run_idealized)\n")
+    for scheme, before in runs.items():
+        run = tmp_path / "results/laptop/idealized/orszag_tang" / scheme
+        run.mkdir(parents=True)
+        (run / "benchmark.tsv").write_text("s\tcpu_time\n295.0\t290.0\n")
+        pd.DataFrame({"wall_seconds": [0.0, before, before + 295.0],
+                      "n_updates": [0, 1e6, 2e6]}).to_csv(run / "diagnostics.csv", index=False)
     (tmp_path / "workflow/rules").mkdir(parents=True)
     out = subprocess.run([sys.executable, str(REPO / "benchmarks/dag_report.py"), "--workdir",
                           str(tmp_path), "--log", *sorted(map(str, logs.iterdir()))],
                          capture_output=True, text=True, check=True).stdout
-    assert "**15.0 min (0.25 h)**; 3 jobs, 1 killed and rerun\n" in out
-    assert "plus 6.6 min that 1 resumed run computed before the kill: **21.6 min (0.36 h)**" in out
-    assert "| laptop/idealized/orszag_tang/standard | 2 | 295 | 580 | 2e+06 |" in out
+    assert "**21.7 min (0.36 h)**; 3 jobs, 2 killed and rerun\n" in out  # 1000 s + 300 s
+    assert "| idealised runs: orszag_tang | 2 | 10.0 | 10.0 | 9.7 |" in out  # CPU once
+    assert "| laptop/idealized/orszag_tang/standard | 1 | 295 | 290 | 2e+06 | 647.5 |" in out
+    assert "| laptop/idealized/orszag_tang/cleaned | 1 | 295 | 290 | 2e+06 | 547.5 |" in out
 
 
 def test_every_figure_and_table_exists(ci):
