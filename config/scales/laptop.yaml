@@ -56,38 +56,23 @@ idealized:
 # the finest 4.0e10 (DM) + 8.1e9 (gas) at `standard` (effective 128^3), 5.0e9 + 1.0e9 at `high`
 # (effective 256^3). Gravity: the cosmological defaults (TreePM, 64^3 mesh, relative criterion).
 # The selection run refines the parent 2x within 0.6 and 4x within 0.5 of its radius (164,648
-# particles, the finest 4.8e10 Msun). Measured with seed 1 (2026-12-18, quiet machine, 2 threads,
-# before the drift moved the Hubble flow exactly, at steps of 0.01 in ln a; not yet remeasured):
-# selection run 36.5 min wall; its halo nearest the target has M200 = 1.55e14 Msun (1006
-# particles within r200); candidate 0's DM-only zoom (48,371 particles, 9.5 min) ends at
-# M200 = 1.64e14, r200 = 1108 kpc, no low-resolution particle within 5 r200, so it is chosen;
-# the standard zoom has 30,720 gas particles (78,091 in all), the high one 245,760 (509,171).
-# Remeasured with the exact Hubble-flow drift and steps of 0.025 (2026-12-18, evening): seed 1's
-# candidate 0 ended its check at M200 = 1.69e14 (+12.7%, outside the 10% of issue 15) and its
-# next candidates had 9.4e13 and 9.2e13. Hence seed 6 (2026-12-19), picked by a prefilter of
-# unrefined 32^3 parents of seeds 2-7, in which seed 6 alone had five halos of 1.1e14-2.0e14:
-# its selection run (9.64e7 updates, 47 min on this session's AMD EPYC, which runs this code
-# about 2.4x slower than the Intel machine of the figures above) has candidates of 1.40e14
-# (2924 particles within r200), 1.11e14 and 1.08e14; candidate 0's DM-only check (56,820
-# particles, 3.13e7 updates, 16 min) ends at M200 = 1.43e14 (-4.6%), r200 = 1059 kpc, no
-# low-resolution particle within 5 r200. Its standard zoom has 38,784 gas particles.
-# Remeasured after the splice's power-keeping weights (2026-12-20, solver/ics/grf.py; an AMD
-# EPYC on which the selection run took 31 min): candidates of 1.42e14 (2969 particles within
-# r200), 1.17e14 and 1.12e14; candidate 0's check (56,960 particles, 9.3 min wall, 964 s CPU)
-# ends at M200 = 1.36e14 (-9.4%, inside the 10% but near its edge), r200 = 1041 kpc, centre
-# within 50 kpc of before, no low-resolution particle within 5 r200; the standard zoom has
-# 38,912 gas particles (95,872 in all); the ICs stage took 40.5 min.
-# Remeasured on the code of 2026-12-21 (a00aa52; alone on 2 threads, benchmarks/GRAVITY.md,
-# "Issue 12's run from its baseline to now"): selection run 638 s wall, 1,195 s CPU, the same
-# three candidates (candidate 0: 1.384e14, 40 kpc from before, masks within 2 cells); check
-# 184-208 s wall (385 s CPU), M200 1.39e14.
+# particles, the finest 4.8e10 Msun). The masks are the parent cells of the particles within 8
+# and 4 r200, undilated, as in the paper (sec. 4: the particles within those radii are
+# replaced); a cell's dilation nearly tripled them (806 / 607 cells against 307 / 208) and the
+# cluster runs' cost with them, while the undilated zoom is clean to 4 r200 (benchmarks/ICS.md,
+# "Undilated laptop masks", with the history of the laptop zoom's measurements).
+# Measured (2026-12-21, ee3196a, AMD EPYC, 2 threads): selection run 12.2 min wall (a fresh
+# clone, compilation included); candidate 0: M200 = 1.386e14, 2,901 particles within r200;
+# its DM-only check (31,053 particles) 127 s on the solver's clock, ends at M200 = 1.468e14
+# (-2.1% of the target), r200 = 1068 kpc, no low-resolution particle within 4 r200 (0.19% of
+# the mass within 5 r200).
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 6, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
         softening_fraction: 0.025, B_comoving_gauss: 1.0e-11,
         select_factors: [2, 4], select_radii: [0.6, 0.5],
         candidates: 3, m200_tolerance: 0.1, clean_r200: 3.0,
-        mask_dilation: 1, merge_radius: 1.0}
+        mask_dilation: 0, merge_radius: 1.0}
   job: {threads: 2, resources: {mem_mb: 4000, runtime: 20}}
   parent:
     params: {}
