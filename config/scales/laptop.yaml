@@ -105,7 +105,8 @@ zoom:
 # updates, M200 1.379e14 (34 kpc from before); high Cleaned (ccc910b, the same walk) 5.43e8
 # updates, 7,834 s wall alone, 14,178 s CPU, M200 1.304e14. All of the above with the dilated
 # masks. Undilated (16b5750, a fresh clone's make reproduce, 2 threads): high PM05 cleaned
-# (230,733 particles) 2.16e8 updates, 2,090 s wall, 3,906 s CPU, M200 1.435e14 (-4.4%), clean to 5 r200; standard (44,365) not yet run.
+# (230,733 particles) 2.16e8 updates, 2,090 s wall, 3,906 s CPU, M200 1.435e14 (-4.4%), clean
+# to 5 r200; standard (44,365 particles) not yet run.
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
