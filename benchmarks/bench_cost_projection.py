@@ -10,10 +10,12 @@ seed field, the cosmological defaults: TreePM with a 64^3 mesh; the paper scale'
 costs ~3 s per PM step more, ~0.5 CPU-hours a run) from z = 60 to 30, at 16, 24 and 34 cells
 across. CPU time counts every thread (process_time). The projection multiplies, per run:
     particle numbers of config/scales/paper.yaml's ICs: the parent sphere's lattice points, and
-        for a zoom the parent cells of the refinement regions scaled from the laptop zoom's
-        (results/laptop/ics/halo.json mask_cells; the same comoving regions hold 64x as many
-        cells of the paper's 200 Mpc/h / 256^3 grid as of the laptop's 100 Mpc/h / 32^3),
-        refined to 8x and 64x lower masses (high: 512x), gas beside the finest dark matter;
+        for a zoom the parent cells of the refinement regions of the laptop zoom
+        (results/laptop/ics/masks.npz) on the paper's grid: each laptop cell of 100 Mpc/h / 32
+        is 4^3 cells of the paper's 200 Mpc/h / 256, with the paper scale's mask_dilation
+        margin (one paper cell) added; refined to 8x and 64x lower masses (high: 512x), gas
+        beside the finest dark matter. An upper estimate: a mask drawn on the paper's finer
+        grid hugs the Lagrangian region more closely than the laptop's 4.3 Mpc cells;
     updates per particle of the laptop runs of the same kind (their diagnostics.csv: the parent
         and check runs in results/laptop/ics, the cluster runs in results/laptop/cosmo), which
         the paper's runs share (the same timestep criteria, ln a range and max step);
@@ -26,7 +28,6 @@ that job started (diagnostics.csv's wall_seconds, cumulative over resumes). The 
 the first finished of the Cleaned and PM05 cleaned runs.
 """
 import argparse
-import json
 import shutil
 import tempfile
 import time
@@ -37,6 +38,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from solver.ics import zoom
 from solver.integrate import run
 from solver.setups import resolve
 
@@ -92,10 +94,14 @@ def paper_particles():
     c = np.arange(n) + 0.5 - n / 2
     x, y = np.meshgrid(c, c, indexing="ij")
     parent = int(sum(np.count_nonzero(x ** 2 + y ** 2 + z ** 2 < (n / 2) ** 2) for z in c))
-    outer, inner = json.loads((LAPTOP / "ics/halo.json").read_text())["mask_cells"]
     lap = yaml.safe_load(Path("config/scales/laptop.yaml").read_text())["zoom"]["ics"]
-    scale = (cfg["n_parent"] / cfg["box_mpc_h"] / (lap["n_parent"] / lap["box_mpc_h"])) ** 3
-    outer, inner = outer * scale, inner * scale
+    ratio = cfg["n_parent"] / cfg["box_mpc_h"] / (lap["n_parent"] / lap["box_mpc_h"])
+    if ratio != int(ratio):
+        raise ValueError(f"the paper grid's cells per laptop cell, {ratio}, is not an integer")
+    with np.load(LAPTOP / "ics/masks.npz") as f:
+        outer, inner = (int(zoom.with_margin(m.repeat(int(ratio), 0).repeat(int(ratio), 1)
+                                             .repeat(int(ratio), 2), cfg["mask_dilation"]).sum())
+                        for m in (f["arr_0"], f["arr_1"]))
     counts = {}
     for res, (f1, f2) in cfg["factors"].items():  # refinement factors of the parent spacing
         level1 = (outer - inner) * f1 ** 3

@@ -65,7 +65,11 @@ def lagrangian_mask(ids, n0, dilate=1):
     the enclosed holes filled."""
     mask = np.zeros(n0 ** 3, bool)
     mask[np.asarray(ids, np.int64) - 1] = True
-    mask = mask.reshape(n0, n0, n0)
+    return with_margin(mask.reshape(n0, n0, n0), dilate)
+
+
+def with_margin(mask, dilate):
+    """``mask`` dilated by ``dilate`` cells (26-connected) and with the enclosed holes filled."""
     if dilate:
         mask = ndimage.binary_dilation(mask, ndimage.generate_binary_structure(3, 3),
                                        iterations=dilate)
