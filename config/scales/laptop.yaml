@@ -84,29 +84,12 @@ zoom:
     resources: {mem_mb: 4000, runtime: 240}
 
 # the cluster runs (workflow/rules/cosmo.smk): outputs z = 3 to 0 in 40 steps of log10(1 + z).
-# Measured (2026-12-18, the zoom of seed 1's selection, steps of 0.01 in ln a as above):
-# standard (78,091 particles) 7.1e7 updates in 3,300 steps, 2,376 s of CPU, 710 MB (Standard,
-# PM05 cleaned: 76 min wall each on 1 thread, side by side on a loaded machine); M200 at z = 0:
-# 1.68e14 Msun (+12% of the target; the DM-only check's 1.64e14 is 2.7% lighter). high
-# (509,171) not yet run: several hours
-# Remeasured (2026-12-20, seed 6 after the splice's weights, AMD EPYC, 2 threads): the Standard
-# scheme's run (95,872 particles) 6.04e7 updates in 2,916 steps, 1,303 s wall, 2,372 s CPU,
-# 611 MB; M200 at z = 0 = 1.37e14 Msun (-8.6% of the target, +0.9% of the DM-only check),
-# r200 = 1044 kpc, centre 128 kpc (0.12 r200) from the check's, no low-resolution particle
-# within 5 r200; PM05 cleaned: 6.04e7 updates, 1,339 s wall, 2,510 s CPU, M200 = 1.38e14 (-7.9%),
-# centre 94 kpc from the check's. The other four (same code, 99cd36e; walls on a machine shared
-# with benchmarks for control and constant): control 2,015 s wall / 2,575 s CPU, M200 1.365e14
-# (-9.0%); constant 2,325 / 2,544, 1.374e14 (-8.4%); cleaned 1,228 / 2,271, 1.370e14 (-8.6%);
-# TP13 cleaned 1,157 / 2,178, 1.371e14 (-8.6%); each 6.04e7 updates, centres 77-129 kpc from the
-# check's, no low-resolution particle within 5 r200: all six within 10%, spread 1.2%. Before
-# the single gravity evaluation per synchronisation point, which took 34-40% off the CPU of
-# the runs measured with it (benchmarks/GRAVITY.md). Remeasured on the code of 2026-12-21
-# (a00aa52, alone on 2 threads): the Standard scheme's run 606 s wall, 1,156 s CPU, 6.03e7
-# updates, M200 1.379e14 (34 kpc from before); high Cleaned (ccc910b, the same walk) 5.43e8
-# updates, 7,834 s wall alone, 14,178 s CPU, M200 1.304e14. All of the above with the dilated
-# masks. Undilated (16b5750, a fresh clone's make reproduce, 2 threads): high PM05 cleaned
-# (230,733 particles) 2.16e8 updates, 2,090 s wall, 3,906 s CPU, M200 1.435e14 (-4.4%), clean
-# to 5 r200; standard (44,365 particles) not yet run.
+# Measured (2026-12-21, a fresh clone's make reproduce, AMD EPYC, 2 threads): standard (44,365
+# particles) 2.78e7 updates, 205-262 s wall, 357-464 s CPU, M200 at z = 0 1.466-1.493e14 Msun
+# in the six schemes; high (230,733) 2.156e8 updates, 2,090 s wall / 3,906 s CPU (PM05 cleaned)
+# and 3,199 / 5,854 (Cleaned), M200 2.6-2.8% below the standard runs'. The earlier
+# measurements (dilated masks, older code): benchmarks/GRAVITY.md, "The laptop DAG with
+# undilated masks".
 cosmo:
   z_outputs: 3.0
   n_outputs: 40
