@@ -96,11 +96,12 @@ def paper_particles():
     parent = int(sum(np.count_nonzero(x ** 2 + y ** 2 + z ** 2 < (n / 2) ** 2) for z in c))
     lap = yaml.safe_load(Path("config/scales/laptop.yaml").read_text())["zoom"]["ics"]
     ratio = cfg["n_parent"] / cfg["box_mpc_h"] / (lap["n_parent"] / lap["box_mpc_h"])
-    if ratio != int(ratio):
+    k = round(ratio)
+    if k < 1 or abs(ratio - k) > 1e-9:
         raise ValueError(f"the paper grid's cells per laptop cell, {ratio}, is not an integer")
     with np.load(LAPTOP / "ics/masks.npz") as f:
-        outer, inner = (int(zoom.with_margin(m.repeat(int(ratio), 0).repeat(int(ratio), 1)
-                                             .repeat(int(ratio), 2), cfg["mask_dilation"]).sum())
+        outer, inner = (int(zoom.with_margin(m.repeat(k, 0).repeat(k, 1).repeat(k, 2),
+                                             cfg["mask_dilation"]).sum())
                         for m in (f["arr_0"], f["arr_1"]))
     counts = {}
     for res, (f1, f2) in cfg["factors"].items():  # refinement factors of the parent spacing
