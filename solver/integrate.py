@@ -52,8 +52,8 @@ from .mhd import (CLEAN_FAST, CLEAN_NONE, CLEAN_SIGNAL, RESIST_ARTIFICIAL, RESIS
 from .schemes import RESISTIVITY_CODE, SCHEMES
 from .state import all_finite
 from .switches import update_resistivity_switch, update_switches
-from .timestep import (TICK_BITS, drift, due, kick, members, new_steps, next_end, predict,
-                       wake_neighbours)
+from .timestep import (TICK_BITS, courant_factor, drift, due, kick, members, new_steps,
+                       next_end, predict, wake_neighbours)
 from .tree import Tree
 from .units import COSMO
 
@@ -80,6 +80,8 @@ class Simulation:
         cleaning = scheme.cleaning if params["cleaning"] is None else params["cleaning"]
         self.cleaning = (CLEAN_NONE if not cleaning else
                          CLEAN_SIGNAL if params["cleaning_speed"] == "signal" else CLEAN_FAST)
+        self.courant = courant_factor(params["courant"], self.mhd and bool(self.cleaning),
+                                      params["sigma"])
         self.switch = RESISTIVITY_CODE[resistivity] if resistivity in ("pm05", "tp13") else 0
         if resistivity == "none":
             self.resistivity = RESIST_NONE
@@ -360,7 +362,7 @@ class Simulation:
                 break
             slot[targets] = np.arange(targets.shape[0])
             steps = new_steps(targets, *lists, slot, s.h, s.vsig, s.acc, s.acc_long,
-                              self.softening(), s.ti_step, ti, dt_tick, max_ticks, p["courant"],
+                              self.softening(), s.ti_step, ti, dt_tick, max_ticks, self.courant,
                               p["force_factor"], p["eta_grav"] if self.gravity else 0.0)
             if steps.min() < 1:
                 self._underflow(targets, steps, t0 + ti * dt_tick, dt_tick)
@@ -423,7 +425,7 @@ class Simulation:
         for k in np.flatnonzero(steps < 1)[:5]:
             i = targets[k]
             with np.errstate(divide="ignore", invalid="ignore"):
-                crit = {"Courant": p["courant"] * s.h[i] / s.vsig[i],
+                crit = {"Courant": self.courant * s.h[i] / s.vsig[i],
                         "force": p["force_factor"] * np.sqrt(s.h[i] / a[i]),
                         "gravity": np.sqrt(2 * p["eta_grav"] * eps[i] / a[i])
                         if self.gravity else np.inf}

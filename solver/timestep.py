@@ -5,7 +5,16 @@ particle's step is a power of two in ticks and starts on a multiple of itself, s
 synchronised at t1. Criteria (Phantom's constants, Price et al. 2018, eqs 71-73):
     dt_C = C_cour h / v_sig,max   (C_cour = 0.3),    dt_f = C_force sqrt(h/|a|)   (C_force = 0.25),
 and with self-gravity dt_g = sqrt(2 eta eps / |a|) (GADGET-2, Springel 2005 eq. 34; eta = 0.025),
-the only criterion of dark matter (h = 0).
+the only criterion of dark matter (h = 0). With hyperbolic cleaning, the damping term
+dpsi/dt = -sigma v_M psi/h (paper eq. 6) is stable in this kick-drift-kick only for
+x = sigma v_M dt/h < 1: the closing half kick takes the rate at the predicted psi(1 - x), the
+next opening half kick reuses it, and the map of (psi, dt dpsi/dt) per step,
+[[1 - x/2, (1 - x)/2], [-x, -x]], has trace 1 - 3x/2 and determinant -x/2, so an eigenvalue
+leaves the unit circle at x = 1. The Courant step gives x <= C_cour sigma (v_M <= v_sig), 1.5 at
+sigma = 5, where the Orszag-Tang vortex's total energy grew 14-fold; so the step is also at most
+    dt_psi = C_psi h / (sigma v_sig)   (C_psi = 0.5, half the bound, as v_sig may grow within a
+step), which shortens the Courant step only for sigma > C_psi / C_cour = 1.67 (benchmarks/SPH.md,
+"The damping term's stability").
 Saitoh & Makino (2009) limiter: a particle's step is at most 4x the smallest step among its
 neighbours; an inactive neighbour whose step is more than 4x an active particle's new step is woken:
 its current step is cut to end at the active particle's next step, and the half kick it received at
@@ -18,6 +27,13 @@ from .kernels import hpow
 
 TICK_BITS = 50
 LIMITER = 4
+C_PSI = 0.5  # cleaning's damping: sigma v_M dt/h <= C_PSI (stable below 1)
+
+
+def courant_factor(courant, cleaning, sigma):
+    """The factor C of the signal-speed step dt = C h / v_sig: C_cour, or with cleaning at most
+    C_PSI / sigma (the damping term's stability, above)."""
+    return min(courant, C_PSI / sigma) if cleaning else courant
 
 
 @njit(cache=True, inline="always")

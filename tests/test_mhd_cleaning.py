@@ -22,6 +22,7 @@ from solver.setups import resolve
 
 T_END, DT = 0.3, 0.025
 SIGMAS = [0.1, 0.3, 1.0, 3.0]
+STRONG = 5.0  # the sweep's largest sigma: its damping needs the step limit C_PSI (timestep.py)
 
 
 pytestmark = pytest.mark.usefixtures("serial")  # tests/conftest.py
@@ -52,9 +53,14 @@ def blob_series(scheme, sigma=1.0):
 @pytest.fixture(scope="module")
 def runs():
     out = {"control": blob_series("control")}
-    for s in SIGMAS:
+    for s in SIGMAS + [STRONG]:
         out[s] = blob_series("cleaned", s)
     return out
+
+
+def e_div_at(r, t):
+    """E_div at the sample nearest t."""
+    return r[np.argmin(np.abs(r[:, 0] - t)), 1]
 
 
 def dissipated(r):
@@ -93,9 +99,7 @@ def test_sigma_dependence_hyperbolic_and_parabolic_ranges(runs):
     final = {s: runs[s][-1, 1] for s in SIGMAS}
     assert final[0.3] < final[0.1]
     assert final[3.0] > final[1.0] > final[0.3]
-    t = runs[1.0][:, 0]
-    at_01 = runs[1.0][np.argmin(np.abs(t - 0.1)), 1]
-    assert abs(final[3.0] / at_01 - 1.0) < 0.2
+    assert abs(final[3.0] / e_div_at(runs[1.0], 0.1) - 1.0) < 0.2
 
 
 @pytest.mark.parametrize("sigma", [0.1, 0.3, 1.0])
@@ -104,8 +108,8 @@ def test_cleaning_only_dissipates_magnetic_energy(runs, sigma):
     never adds energy), and what it loses is the integrated damping rate Q: measured
     (Delta E + int Q dt) / int Q dt = +0.25%, +0.9%, +1.0% at sigma = 0.1, 0.3, 1. The
     mismatch is the quadrature of Q from 13 samples, the explicit integration of the damping
-    term (dt/tau = C_cour sigma v_M/v_sig ~ 0.3 sigma per step; at sigma = 3 the mismatch grows
-    to 3.7%, which is why sigma = 3 is not checked here) and the energy drift of the uncleaned
+    term (dt/tau = min(C_cour sigma, C_PSI) v_M/v_sig per step, 0.3 sigma up to sigma = 1.67;
+    at sigma = 3 the mismatch grows to 3.3%, which is why sigma = 3 is not checked here) and the energy drift of the uncleaned
     run (Borve term: 1.3-1.6% of int Q); bound 3%. The loss comes out of E_mag + E_psi
     (measured -0.7%, -0.03%, -0.4% of int Q, while the uncleaned run's E_mag itself drifts by
     3% of it through the div B force on the flow; bound 3%): cleaning does not take energy
@@ -116,6 +120,19 @@ def test_cleaning_only_dissipates_magnetic_energy(runs, sigma):
     q = dissipated(r)
     assert abs((total[-1] - total[0]) + q) < 0.03 * q
     assert abs((magpsi[-1] - magpsi[0]) + q) < 0.03 * q
+
+
+def test_strong_damping_is_stable(runs):
+    """sigma = 5: the damping rate sigma v_M/h times the Courant step would be 1.5 per step,
+    beyond the kick-drift-kick's stability bound of 1 (solver/timestep.py), where the blob's
+    total energy grew by 22% and E_div by 2000x over t = 0.3 (measured without the limit).
+    With dt <= C_PSI h/(sigma v_sig), the total energy falls at every sample, and the
+    overdamped solution depends on t/sigma only, as at sigma = 3 above: E_div(sigma = 5,
+    t = 0.25) = E_div(sigma = 1, t = 0.05), measured ratio 0.878; bound |ratio - 1| < 0.2, as
+    there (the telegraph equation's departure from diffusion, ~0.16 at sigma = 1)."""
+    r, r1 = runs[STRONG], runs[1.0]
+    assert (np.diff(r[:, 3]) < 0.0).all()
+    assert abs(e_div_at(r, 0.25) / e_div_at(r1, 0.05) - 1.0) < 0.2
 
 
 def test_the_signal_cleaning_speed_is_the_largest_pair_signal_speed():
