@@ -519,3 +519,26 @@ def test_numbers_without_a_dot_or_a_signed_exponent(tmp_path):
         assert isinstance(p[key], float) and p[key] == value, (target, p[key])
         resolve(p)
     assert load(work / run.format("sod/hydro"))["t_end"] == 0.2
+
+
+def test_sweep_runs_take_their_setup_sweep_entry(tmp_path):
+    """A setup's `sweep` entry in the scale file (here the Orszag-Tang resolution) reaches the
+    parameter files of the sigma sweep's runs (path level sigma~value) and no other run's (rule
+    run_params only, no simulation)."""
+    from solver.params import load
+
+    work = workflow_copy(tmp_path)
+    ci = work / "config/scales/ci.yaml"
+    ot = "    maps: {pixels: 128, resources: {mem_mb: 1000, runtime: 5}}\n  blast:"
+    assert ci.read_text().count(ot) == 1
+    ci.write_text(ci.read_text().replace(ot, ot.replace("\n  blast:", "\n    sweep: {params: "
+                                                        "{resolution: 32}}\n  blast:")))
+    run = "results/ci/idealized/orszag_tang/{}/params.yaml"
+    targets = {"cleaned/sigma~0.5": 32, "standard": 64}
+    out = snakemake(work, *[run.format(t) for t in targets], "--cores", "1", "--config",
+                    "scale=ci", "sweep={sigma: [0.5, 1.0]}")
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    for target, resolution in targets.items():
+        p = load(work / run.format(target))
+        assert p["resolution"] == resolution, (target, p["resolution"])
+    assert load(work / run.format("cleaned/sigma~0.5"))["sigma"] == 0.5

@@ -41,6 +41,10 @@ idealized:
     threads: 2
     resources: {mem_mb: 2000, runtime: 90}
     maps: {pixels: 512, resources: {mem_mb: 2000, runtime: 10}}
+    # the sigma sweep's five runs (config `sweep`) at half the resolution of Fig. 1: 1/8 of the
+    # updates, one thread each so that two run side by side (benchmarks/SPH.md, "The sigma
+    # sweep's Orszag-Tang runs at 128")
+    sweep: {params: {resolution: 128}, threads: 1, resources: {mem_mb: 1000, runtime: 30}}
   blast:
     params: {resolution: 256, t_end: 0.03, output_times: [0.02, 0.03]}
     threads: 2

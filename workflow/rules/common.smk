@@ -114,7 +114,8 @@ def run_entry(wc):
 
     The setup's entry in the scale file, then each path level key~value beneath the scheme in
     turn: a level listed under the entry's `levels` brings its own params/threads/resources,
-    any other sets params[key] = value (e.g. resolution~400, sigma~0.5)."""
+    any other sets params[key] = value (e.g. resolution~400, sigma~0.5); a sigma~ level (the
+    sigma sweep's runs) brings also the entry's `sweep` params/threads/resources."""
     try:
         base = scale_config(wc.scale)["idealized"][wc.setup]
     except KeyError:
@@ -127,10 +128,10 @@ def run_entry(wc):
         if sub is None:
             key, value = level.split("~", 1)
             params[key] = load_yaml(value)
-        else:
-            params.update(sub.get("params", {}))
-            threads = sub.get("threads", threads)
-            resources.update(sub.get("resources", {}))
+            sub = base.get("sweep", {}) if key == "sigma" else {}
+        params.update(sub.get("params", {}))
+        threads = sub.get("threads", threads)
+        resources.update(sub.get("resources", {}))
     params = {"setup": wc.setup, "scheme": wc.scheme, **params}
     if wc.scheme != "hydro":
         params.setdefault("sigma", config["sigma"])

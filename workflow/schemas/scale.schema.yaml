@@ -133,6 +133,15 @@ $defs:
               pixels: {type: integer, minimum: 8}
               threads: {type: integer, minimum: 1}
               resources: {$ref: "#/$defs/resources"}
+          sweep:
+            description: "the sigma sweep's runs of this setup (path level sigma~value, config
+              `sweep`): params, threads and resources on top of the setup's"
+            type: object
+            additionalProperties: false
+            properties:
+              params: {type: object}
+              threads: {type: integer, minimum: 1}
+              resources: {type: object}
           levels:
             type: object
             propertyNames: {pattern: "^[A-Za-z_]+~[^/]+$"}
