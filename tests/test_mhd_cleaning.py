@@ -110,10 +110,10 @@ def test_cleaning_only_dissipates_magnetic_energy(runs, sigma):
     mismatch is the quadrature of Q from 13 samples, the explicit integration of the damping
     term (dt/tau = min(C_cour sigma, C_PSI) v_M/v_sig per step, 0.3 sigma up to sigma = 1.67;
     at sigma = 3 the mismatch grows to 3.3%, which is why sigma = 3 is not checked here) and
-    the energy drift of the uncleaned run (Borve term: 1.3-1.6% of int Q); bound 3%. The loss comes out of E_mag + E_psi
-    (measured -0.7%, -0.03%, -0.4% of int Q, while the uncleaned run's E_mag itself drifts by
-    3% of it through the div B force on the flow; bound 3%): cleaning does not take energy
-    from the flow."""
+    the energy drift of the uncleaned run (Borve term: 1.3-1.6% of int Q); bound 3%. The loss
+    comes out of E_mag + E_psi (measured -0.7%, -0.03%, -0.4% of int Q, while the uncleaned
+    run's E_mag itself drifts by 3% of it through the div B force on the flow; bound 3%):
+    cleaning does not take energy from the flow."""
     r = runs[sigma]
     total, magpsi = r[:, 3], r[:, 4]
     assert (np.diff(total) < 0.0).all()
