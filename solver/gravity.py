@@ -26,10 +26,11 @@ Otherwise the node is opened, and the particles of an opened leaf are summed dir
 walk in groups (those inside one node) that decide together where their bounding box allows and
 per target elsewhere, carrying a bit mask of the members still walking; accepted nodes and opened
 leaves are evaluated from lists, in vectorised loops over the targets of each entry's mask,
-compacted into contiguous lanes (so no masked lane is computed): a target receives exactly the
-terms of its own walk in the same order, so the forces of an active subset equal those of a
-full evaluation bit for bit. Potentials come with the accelerations (self-pair excluded, zero at
-infinity). ``refit`` keeps the topology but recomputes boxes and moments.
+compacted into contiguous lanes (so no masked lane is computed) and padded to whole vectors (so
+none runs in a scalar remainder loop): a target receives exactly the terms of its own walk in
+the same order, so the forces of an active subset equal those of a full evaluation bit for bit.
+Potentials come with the accelerations (self-pair excluded, zero at infinity). ``refit`` keeps
+the topology but recomputes boxes and moments.
 
 TreePM split (``field(..., split=r_s)``). The Newtonian kernel is split as erfc(r/2 r_s)/r +
 erf(r/2 r_s)/r (GADGET-2, Springel 2005 sec. 3); the walk sums the first, with the factors of
@@ -242,17 +243,26 @@ def split_terms(r2, inv2rs):
     return rinv, f0, f1, f2, f3
 
 
+SERIES = 0.05  # u below which the long-range kernel is taken from its series
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _long_series(u, rs):
+    """long_range_pair's (fac, pot) at u = r / 2 r_s < SERIES, by the series."""
+    u2 = u * u
+    c = 2.0 / math.sqrt(math.pi)
+    return (c * (2.0 / 3.0 - 0.4 * u2 + u2 * u2 / 7.0 - u2 * u2 * u2 / 27.0) / (8.0 * rs ** 3),
+            c * (1.0 - u2 / 3.0 + u2 * u2 / 10.0) / (2.0 * rs))
+
+
 @njit(cache=True, error_model="numpy")
 def long_range_pair(r, rs):
     """(fac, pot) of the long-range kernel at r: acceleration -fac d, potential -pot (G = 1):
     fac = (erf u - 2u exp(-u^2)/sqrt pi) / r^3 and pot = erf(u) / r, finite at r = 0 (a series
-    below u = 0.05, where the difference cancels)."""
+    below u = SERIES, where the difference cancels)."""
     u = 0.5 * r / rs
-    if u < 0.05:
-        u2 = u * u
-        c = 2.0 / math.sqrt(math.pi)
-        return (c * (2.0 / 3.0 - 0.4 * u2 + u2 * u2 / 7.0 - u2 * u2 * u2 / 27.0) / (8.0 * rs ** 3),
-                c * (1.0 - u2 / 3.0 + u2 * u2 / 10.0) / (2.0 * rs))
+    if u < SERIES:
+        return _long_series(u, rs)
     return ((math.erf(u) - 2.0 * u * math.exp(-u * u) / math.sqrt(math.pi)) / r ** 3,
             math.erf(u) / r)
 
@@ -310,6 +320,13 @@ def _node_field(dx, dy, dz, m, q0, q1, q2, q3, q4, q5, tr, quad, split, inv2rs):
 
 
 LIST_CAP = 1024   # interaction-list entries buffered per group before they are evaluated
+PAD = 8           # compacted lanes come in multiples of this (8 doubles: an AVX-512 vector)
+
+
+@njit(cache=True, inline="always")
+def _padded(n):
+    """n rounded up to a multiple of PAD."""
+    return (n + PAD - 1) // PAD * PAD
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -330,11 +347,18 @@ def _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, quad, split
 def _gather(msk, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch, cself,
             cax, cay, caz, cap):
     """Compact the lanes of the mask: their positions, softenings, particle indices and
-    running sums into the first n entries of the c-arrays (lane[k]: the target of entry k).
+    running sums into the first n entries of the c-arrays (lane[k]: the target of entry k),
+    and copy the first entry into the rest up to _padded(n), whose sums are never scattered.
     Returns n. The sums are carried, not restarted, so a target adds its terms in the same
     order and association whatever the others in its group do. Only the mask's set bits are
     visited (trailing_zeros: LLVM's cttz): a test of every lane mispredicted its branch so often
-    that a gather and scatter cost 286 ns for a 33-lane group (now 107) (benchmarks/GRAVITY.md)."""
+    that a gather and scatter cost 286 ns for a 33-lane group (now 107) (benchmarks/GRAVITY.md).
+
+    Why the padding: the loops over the lanes then run in whole vectors only. A loop's remainder
+    runs scalar, where a node term costs ~10x a vector lane's (its square root, division and
+    polynomials in one latency-bound chain: 76 ns a lane-term over 5 lanes, 8.7 over 8), and an
+    entry averages 13 lanes; a padded lane computes a valid term (the first target's, so no
+    division by zero), and each target's terms are the same IEEE operations as before."""
     n = 0
     m = msk
     while m != 0:
@@ -351,6 +375,16 @@ def _gather(msk, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch
         caz[n] = az[t]
         cap[n] = ap[t]
         n += 1
+    for k in range(n, _padded(n)):
+        cx[k] = cx[0]
+        cy[k] = cy[0]
+        cz[k] = cz[0]
+        ch[k] = ch[0]
+        cself[k] = cself[0]
+        cax[k] = 0.0
+        cay[k] = 0.0
+        caz[k] = 0.0
+        cap[k] = 0.0
     return n
 
 
@@ -381,7 +415,7 @@ def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, th, tself, node_mass, node_co
     cax, cay, caz, cap = work[4], work[5], work[6], work[7]
     lane, cself = iwork[0], iwork[1]
     prev = 0
-    n = 0
+    n = npad = 0
     for e in range(ne):
         nd = nodes[e]
         if masks[e] != prev:
@@ -389,6 +423,7 @@ def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, th, tself, node_mass, node_co
             prev = masks[e]
             n = _gather(prev, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch,
                         cself, cax, cay, caz, cap)
+            npad = _padded(n)
         x = node_com[nd, 0]
         y = node_com[nd, 1]
         z = node_com[nd, 2]
@@ -401,16 +436,16 @@ def _flush_nodes(nodes, masks, ne, gn, tx, ty, tz, th, tself, node_mass, node_co
         q5 = node_quad[nd, 5]
         tr = node_quad[nd, 6]
         if quad and split:  # constant flags in each loop, so that it vectorises
-            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, True, True,
+            _add_node(npad, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, True, True,
                       inv2rs, cax, cay, caz, cap)
         elif quad:
-            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, True, False,
+            _add_node(npad, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, True, False,
                       inv2rs, cax, cay, caz, cap)
         elif split:
-            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, False, True,
+            _add_node(npad, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, False, True,
                       inv2rs, cax, cay, caz, cap)
         else:
-            _add_node(n, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, False, False,
+            _add_node(npad, cx, cy, cz, x, y, z, m, q0, q1, q2, q3, q4, q5, tr, False, False,
                       inv2rs, cax, cay, caz, cap)
     _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap)
 
@@ -423,15 +458,19 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
     _flush_nodes).
 
     A vectorised pass over the lanes adds the Newtonian pairs and flags those inside the
-    softening (or at r = 0, which includes the target itself); a scalar pass adds their spline
-    terms."""
+    softening (or at r = 0, which includes the target itself); if there are any, a second
+    vectorised pass adds their spline terms, less the long-range kernel's series (all but the
+    target itself), and a scalar pass the rare ones beyond the series' range (u >= SERIES). The
+    same IEEE operations as _short_pair's, lane by lane (a scalar pass over every softened pair
+    was a tenth of the walk of the shortest steps' targets in the laptop halo at z = 0:
+    benchmarks/GRAVITY.md, "Padded lanes")."""
     split = rs > 0.0
     inv2rs = 0.5 / rs if split else 0.0
     cx, cy, cz, ch = work[0], work[1], work[2], work[3]
     cax, cay, caz, cap = work[4], work[5], work[6], work[7]
     lane, cself = iwork[0], iwork[1]
     prev = 0
-    n = 0
+    n = npad = 0
     for e in range(ne):
         nd = nodes[e]
         if masks[e] != prev:
@@ -439,6 +478,7 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
             prev = masks[e]
             n = _gather(prev, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch,
                         cself, cax, cay, caz, cap)
+            npad = _padded(n)
         for j in range(start[nd], end[nd]):
             xj = pos[j, 0]
             yj = pos[j, 1]
@@ -446,7 +486,7 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
             mj = mass[j]
             hj = hs[j]
             nsoft = 0
-            for k in range(n):
+            for k in range(npad):
                 dx = cx[k] - xj
                 dy = cy[k] - yj
                 dz = cz[k] - zj
@@ -470,17 +510,35 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
                 nsoft += soft[k]
             if nsoft == 0:
                 continue
+            nslow = 0
+            for k in range(npad):
+                dx = cx[k] - xj
+                dy = cy[k] - yj
+                dz = cz[k] - zj
+                r2 = dx * dx + dy * dy + dz * dz
+                fac, pot = spline_pair(r2, max(ch[k], hj))
+                pair = soft[k] & (j != cself[k])
+                if split:
+                    u = 0.5 * np.sqrt(r2) / rs  # as long_range_pair's
+                    lfac, lpot = _long_series(u, rs)
+                    fac -= lfac
+                    pot -= lpot
+                    slow = pair & (u >= SERIES)
+                    pair = pair & (u < SERIES)
+                    nslow += slow
+                cax[k] -= mj * fac * dx if pair else 0.0
+                cay[k] -= mj * fac * dy if pair else 0.0
+                caz[k] -= mj * fac * dz if pair else 0.0
+                cap[k] -= mj * pot if pair else 0.0
+            if nslow == 0:
+                continue
             for k in range(n):
-                if soft[k] and j != cself[k]:
-                    dx = cx[k] - xj
-                    dy = cy[k] - yj
-                    dz = cz[k] - zj
-                    r2 = dx * dx + dy * dy + dz * dz
-                    h = max(ch[k], hj)
-                    if split:
-                        fac, pot = _short_pair(r2, h, rs, inv2rs)
-                    else:
-                        fac, pot = spline_pair(r2, h)
+                dx = cx[k] - xj
+                dy = cy[k] - yj
+                dz = cz[k] - zj
+                r2 = dx * dx + dy * dy + dz * dz
+                if soft[k] and j != cself[k] and 0.5 * np.sqrt(r2) / rs >= SERIES:
+                    fac, pot = _short_pair(r2, max(ch[k], hj), rs, inv2rs)
                     cax[k] -= mj * fac * dx
                     cay[k] -= mj * fac * dy
                     caz[k] -= mj * fac * dz
@@ -556,11 +614,13 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
     for g in prange(ng):
         a0 = gstart[g]
         gn = gstart[g + 1] - a0
-        tx = np.empty(gn)
-        ty = np.empty(gn)
-        tz = np.empty(gn)
-        th = np.empty(gn)
-        tself = np.empty(gn, np.int64)
+        gp = _padded(gn)  # the lane tests run over whole vectors too (lanes past gn: target 0's)
+        tx = np.empty(gp)
+        ty = np.empty(gp)
+        tz = np.empty(gp)
+        th = np.empty(gp)
+        ta = np.empty(gp if rel else 0)
+        tself = np.empty(gp, np.int64)
         mx = np.zeros(gn)
         my = np.zeros(gn)
         mz = np.zeros(gn)
@@ -569,14 +629,14 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
         py = np.zeros(gn)
         pz = np.zeros(gn)
         pp = np.zeros(gn)
-        soft = np.empty(gn, np.bool_)
-        work = np.empty((8, gn))  # the compacted lanes (_gather)
-        iwork = np.empty((2, gn), np.int64)
+        soft = np.empty(gp, np.bool_)
+        work = np.empty((8, gp))  # the compacted lanes (_gather)
+        iwork = np.empty((2, gp), np.int64)
         blo = np.empty(3)
         bhi = np.empty(3)
         hg = 0.0
-        for t in range(gn):
-            i = ranks[a0 + t]
+        for t in range(gp):
+            i = ranks[a0 + (t if t < gn else 0)]
             tself[t] = i
             tx[t] = pos[i, 0]
             ty[t] = pos[i, 1]
@@ -586,9 +646,10 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
         tamin = np.inf
         tamax = 0.0
         if rel:
-            for t in range(gn):
-                tamin = min(tamin, tacc[a0 + t])
-                tamax = max(tamax, tacc[a0 + t])
+            for t in range(gp):
+                ta[t] = tacc[a0 + (t if t < gn else 0)]
+                tamin = min(tamin, ta[t])
+                tamax = max(tamax, ta[t])
         blo[0] = tx.min()
         blo[1] = ty.min()
         blo[2] = tz.min()
@@ -626,7 +687,7 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                 if far2 > rcut2:
                     box = (node_lo[nd, 0], node_lo[nd, 1], node_lo[nd, 2], node_hi[nd, 0],
                            node_hi[nd, 1], node_hi[nd, 2])
-                    msk &= _lane_reach(gn, tx, ty, tz, th, box, hn, rcut2)
+                    msk &= _lane_reach(gp, tx, ty, tz, th, box, hn, rcut2)
                     if msk == 0:
                         continue
             r2o = ropen2[nd]
@@ -672,18 +733,17 @@ def _gravity_pass(gstart, ranks, pos, mass, hs, start, end, child, node_lo, node
                        node_hi[nd, 1], node_hi[nd, 2])
                 centres = (node_com[nd, 0], node_com[nd, 1], node_com[nd, 2], node_ctr[nd, 0],
                            node_ctr[nd, 1], node_ctr[nd, 2])
-                ta = tacc[a0:a0 + gn] if rel else tacc
                 if rel and near:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                    acc_msk = _lane_tests(gp, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
                                           r2o, hn, True, True)
                 elif rel:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                    acc_msk = _lane_tests(gp, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
                                           r2o, hn, True, False)
                 elif near:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                    acc_msk = _lane_tests(gp, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
                                           r2o, hn, False, True)
                 else:
-                    acc_msk = _lane_tests(gn, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
+                    acc_msk = _lane_tests(gp, tx, ty, tz, th, ta, centres, box, ml2, hl, npow,
                                           r2o, hn, False, False)
                 acc_msk &= msk
                 rest = msk & ~acc_msk

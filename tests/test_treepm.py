@@ -56,6 +56,41 @@ def test_short_plus_long_is_the_softened_newtonian_pair(h):
                                                            rel=1e-3)  # series meets closed form
 
 
+def test_walk_sums_softened_pairs_as_short_pair():
+    """The walk's leaf pairs with softenings up to r_s, opening every node (theta = 1e-3): equal
+    to the sum of _short_pair over every pair, to round-off of the summation order, both where
+    the long-range kernel inside the softening comes from its series (u < 0.05) and where from
+    its closed form (the walk's vectorised and scalar passes)."""
+    rng = np.random.default_rng(7)
+    n, rs = 300, 1.0
+    pos = rng.random((n, 3))
+    eps = rng.uniform(0.005, 0.1, n)
+    mass = rng.uniform(0.5, 1.5, n) / n
+    tree = GravityTree()
+    tree.build(pos, mass, eps)
+    acc, phi = tree.field(theta=1e-3, split=rs)
+    h = 2.8 * eps
+    ref = np.zeros((n, 3))
+    ref_phi = np.zeros(n)
+    soft_u = []
+    for i in range(n):
+        for j in range(n):
+            if i != j:
+                d = pos[i] - pos[j]
+                r2 = float(d @ d)
+                hij = max(h[i], h[j])
+                fac, pot = _short_pair(r2, hij, rs, 0.5 / rs)
+                ref[i] -= mass[j] * fac * d
+                ref_phi[i] -= mass[j] * pot
+                if r2 < hij * hij:
+                    soft_u.append(0.5 * math.sqrt(r2) / rs)
+    soft_u = np.array(soft_u)
+    assert (soft_u < 0.05).sum() > 100 and (soft_u >= 0.05).sum() > 100  # both passes
+    scale = np.abs(ref).max()
+    assert np.abs(acc - ref).max() < 1e-12 * scale * n
+    assert np.abs(phi - ref_phi).max() < 1e-12 * np.abs(ref_phi).max() * n
+
+
 @pytest.fixture(scope="module")
 def clustered_cube():
     """A Plummer core inside a uniform random cube (N = 8000): density contrasts of 1e4."""
