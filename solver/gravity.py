@@ -389,6 +389,15 @@ def _gather(msk, gn, tx, ty, tz, th, tself, ax, ay, az, ap, lane, cx, cy, cz, ch
 
 
 @njit(cache=True, inline="always")
+def _offset(cx, cy, cz, k, x, y, z):
+    """(dx, dy, dz, r2): lane k's offset from (x, y, z) and its square."""
+    dx = cx[k] - x
+    dy = cy[k] - y
+    dz = cz[k] - z
+    return dx, dy, dz, dx * dx + dy * dy + dz * dz
+
+
+@njit(cache=True, inline="always")
 def _scatter(n, lane, cax, cay, caz, cap, ax, ay, az, ap):
     """Write the compacted running sums back to their lanes (the inverse of _gather)."""
     for k in range(n):
@@ -487,10 +496,7 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
             hj = hs[j]
             nsoft = 0
             for k in range(npad):
-                dx = cx[k] - xj
-                dy = cy[k] - yj
-                dz = cz[k] - zj
-                r2 = dx * dx + dy * dy + dz * dz
+                dx, dy, dz, r2 = _offset(cx, cy, cz, k, xj, yj, zj)
                 h = max(ch[k], hj)
                 newton = (r2 >= h * h) & (r2 > 0.0)
                 if split:  # as in _short_pair (r2 = 1 stands in where the pair is not used)
@@ -512,10 +518,7 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
                 continue
             nslow = 0
             for k in range(npad):
-                dx = cx[k] - xj
-                dy = cy[k] - yj
-                dz = cz[k] - zj
-                r2 = dx * dx + dy * dy + dz * dz
+                dx, dy, dz, r2 = _offset(cx, cy, cz, k, xj, yj, zj)
                 fac, pot = spline_pair(r2, max(ch[k], hj))
                 pair = soft[k] & (j != cself[k])
                 if split:
@@ -533,10 +536,7 @@ def _flush_leaves(nodes, masks, ne, gn, tx, ty, tz, th, tself, pos, mass, hs, st
             if nslow == 0:
                 continue
             for k in range(n):
-                dx = cx[k] - xj
-                dy = cy[k] - yj
-                dz = cz[k] - zj
-                r2 = dx * dx + dy * dy + dz * dz
+                dx, dy, dz, r2 = _offset(cx, cy, cz, k, xj, yj, zj)
                 if soft[k] and j != cself[k] and 0.5 * np.sqrt(r2) / rs >= SERIES:
                     fac, pot = _short_pair(r2, max(ch[k], hj), rs, inv2rs)
                     cax[k] -= mj * fac * dx
