@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.special import erf, erfc
 
-from solver.gravity import (GravityTree, _short_pair, direct_summation, long_range_pair,
-                            _EXP7, spline_pair, split_terms)
+from solver.gravity import (GravityTree, SERIES, SUPPORT, _short_pair, direct_summation,
+                            long_range_pair, _EXP7, spline_pair, split_terms)
 from solver.pm import MeshGravity
 from solver.setups import resolve
 from solver.units import COSMO
@@ -59,7 +59,7 @@ def test_short_plus_long_is_the_softened_newtonian_pair(h):
 def test_walk_sums_softened_pairs_as_short_pair():
     """The walk's leaf pairs with softenings up to r_s, opening every node (theta = 1e-3): equal
     to the sum of _short_pair over every pair, to round-off of the summation order, both where
-    the long-range kernel inside the softening comes from its series (u < 0.05) and where from
+    the long-range kernel inside the softening comes from its series (u < SERIES) and where from
     its closed form (the walk's vectorised and scalar passes)."""
     rng = np.random.default_rng(7)
     n, rs = 300, 1.0
@@ -69,7 +69,7 @@ def test_walk_sums_softened_pairs_as_short_pair():
     tree = GravityTree()
     tree.build(pos, mass, eps)
     acc, phi = tree.field(theta=1e-3, split=rs)
-    h = 2.8 * eps
+    h = SUPPORT * eps
     ref = np.zeros((n, 3))
     ref_phi = np.zeros(n)
     soft_u = []
@@ -85,7 +85,7 @@ def test_walk_sums_softened_pairs_as_short_pair():
                 if r2 < hij * hij:
                     soft_u.append(0.5 * math.sqrt(r2) / rs)
     soft_u = np.array(soft_u)
-    assert (soft_u < 0.05).sum() > 100 and (soft_u >= 0.05).sum() > 100  # both passes
+    assert (soft_u < SERIES).sum() > 100 and (soft_u >= SERIES).sum() > 100  # both passes
     scale = np.abs(ref).max()
     assert np.abs(acc - ref).max() < 1e-12 * scale * n
     assert np.abs(phi - ref_phi).max() < 1e-12 * np.abs(ref_phi).max() * n
