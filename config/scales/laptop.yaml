@@ -69,7 +69,9 @@ idealized:
 # clone, compilation included); candidate 0: M200 = 1.386e14, 2,901 particles within r200;
 # its DM-only check (31,053 particles) 127 s on the solver's clock, ends at M200 = 1.468e14
 # (-2.1% of the target), r200 = 1068 kpc, no low-resolution particle within 4 r200 (0.19% of
-# the mass within 5 r200).
+# the mass within 5 r200). Remeasured (2026-12-22, 544e51d, a fresh clone's make reproduce in a
+# fast hour of this machine): selection run 362 s wall / 638 s CPU, the check 62 s / 77 s, the
+# same halos.
 zoom:
   ics: {box_mpc_h: 100.0, n_parent: 32, seed: 6, z_start: 60.0, target_m200_msun: 1.5e+14,
         refine_r200: [8, 4], factors: {standard: [2, 4], high: [2, 8]}, search_radius: 0.5,
@@ -91,7 +93,10 @@ zoom:
 # Measured (2026-12-21, a fresh clone's make reproduce, AMD EPYC, 2 threads): standard (44,365
 # particles) 2.78e7 updates, 205-262 s wall, 357-464 s CPU, M200 at z = 0 1.466-1.493e14 Msun
 # in the six schemes; high (230,733) 2.156e8 updates, 2,090 s wall / 3,906 s CPU (PM05 cleaned)
-# and 3,199 / 5,854 (Cleaned), M200 2.6-2.8% below the standard runs'. The earlier
+# and 3,199 / 5,854 (Cleaned), M200 2.6-2.8% below the standard runs'. Remeasured (2026-12-22,
+# 544e51d, a fresh clone's make reproduce, the whole DAG 109 minutes in a fast hour): standard
+# 153-168 s wall, 250-306 s CPU; high 1,584 / 2,978 (PM05 cleaned) and 1,542 / 2,868 (Cleaned);
+# the same halos (benchmarks/GRAVITY.md, "The laptop DAG from a fresh clone in one go"). The earlier
 # measurements (dilated masks, older code): benchmarks/GRAVITY.md, "The laptop DAG with
 # undilated masks".
 cosmo:
